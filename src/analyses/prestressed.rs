@@ -1,0 +1,64 @@
+//! The prestressed dead-load state that every later analysis starts from: the model, its
+//! assembler and mass matrix, and the zero configuration (paper Section 2.1).
+
+use crate::assembly::{Assembler, SparseMatrix};
+use crate::error::Result;
+use crate::model::Model;
+use crate::scenario::derived::TiedArchProperties;
+use crate::scenario::{Scenario, StructureKind};
+use crate::solvers::linear::LinearSolver;
+use crate::solvers::zero_configuration::{self, ZeroConfiguration};
+
+/// A built, prestressed bridge.
+#[derive(Debug)]
+pub struct PrestressedBridge {
+    /// The scenario it was built from.
+    pub scenario: Scenario,
+    /// Derived properties (tied-arch scenarios only).
+    pub properties: Option<TiedArchProperties>,
+    /// The model.
+    pub model: Model,
+    /// Its sparse assembler.
+    pub assembler: Assembler,
+    /// Consistent mass matrix of the structure.
+    pub mass: SparseMatrix,
+    /// Dead-load vector.
+    pub dead_load: Vec<f64>,
+    /// The zero configuration.
+    pub dead: ZeroConfiguration,
+    /// The linear solver (its symbolic factorisation is reused).
+    pub solver: LinearSolver,
+}
+
+impl PrestressedBridge {
+    /// Builds the model and finds the dead-load zero configuration.
+    pub fn new(scenario: &Scenario) -> Result<Self> {
+        let model = Model::build(scenario);
+        let assembler = Assembler::new(&model);
+        let mass = assembler.mass(&model);
+        let dead_load = assembler.dead_load(&model);
+        let properties = (scenario.kind == StructureKind::TiedArch)
+            .then(|| TiedArchProperties::from_scenario(scenario));
+        // Trial post-tensioning: g^G Δ / 2 per hanger (spec), as a stress.
+        let trial = properties.as_ref().map_or(0.0, |p| {
+            p.girder_dead_load * p.hanger_step / 2.0 / p.hanger_area
+        });
+        let mut solver = LinearSolver::new();
+        let dead = zero_configuration::solve(&model, &assembler, &mut solver, &dead_load, trial)?;
+        Ok(Self {
+            scenario: scenario.clone(),
+            properties,
+            model,
+            assembler,
+            mass,
+            dead_load,
+            dead,
+            solver,
+        })
+    }
+
+    /// The tangent stiffness of the prestressed dead-load state.
+    pub fn tangent(&self) -> &SparseMatrix {
+        &self.dead.solution.state.tangent
+    }
+}

@@ -1,0 +1,122 @@
+//! Errors as values. Every message is one line that names the field, the value and what is
+//! allowed, so the CLI can print it as it is and the UI can show it beside the widget.
+
+use std::path::PathBuf;
+
+/// A rejected input: a scenario key, a command-line value or a file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// A scenario key that the program does not know.
+    #[error("unknown key `{key}` = {value} (allowed keys here: {allowed})")]
+    UnknownKey {
+        /// Dotted key, e.g. `bridge.spam`.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// The keys allowed in that table.
+        allowed: String,
+    },
+    /// A value of the wrong type or outside its range.
+    #[error("invalid value for `{key}`: {value} (allowed: {allowed})")]
+    InvalidValue {
+        /// Dotted key, e.g. `bridge.span`.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What the key accepts, with its unit.
+        allowed: String,
+    },
+    /// A scenario file that is not valid TOML.
+    #[error("scenario `{source_name}` is not valid TOML: {message}")]
+    Syntax {
+        /// File name or built-in name.
+        source_name: String,
+        /// The parser's message, folded to one line.
+        message: String,
+    },
+    /// A scenario name or path that names nothing.
+    #[error(
+        "scenario `{name}` not found: no built-in of that name ({builtins}) and no readable file at {path:?}"
+    )]
+    MissingScenario {
+        /// What the user gave.
+        name: String,
+        /// The path tried.
+        path: PathBuf,
+        /// The built-in names.
+        builtins: String,
+    },
+    /// A `--set` argument without `=`.
+    #[error("invalid --set `{arg}`: expected key=value, e.g. bridge.span=300")]
+    SetSyntax {
+        /// The argument as given.
+        arg: String,
+    },
+}
+
+impl InputError {
+    /// Shorthand for [`InputError::InvalidValue`].
+    pub fn invalid(
+        key: impl Into<String>,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Self::InvalidValue {
+            key: key.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// A numerical failure: a singular or indefinite matrix, a Newton iteration that does not
+/// converge, a diverging transient.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolverError {
+    /// The factorisation of a system matrix failed.
+    #[error(
+        "{what}: the matrix could not be factorised ({detail}); the structure is unstable or under-constrained"
+    )]
+    Singular {
+        /// Which matrix.
+        what: String,
+        /// The factorisation's message.
+        detail: String,
+    },
+    /// Newton-Raphson did not reach its tolerance.
+    #[error(
+        "{what}: Newton-Raphson did not converge in {iterations} iterations (residual {residual:.3e}, tolerance {tolerance:.1e})"
+    )]
+    NoConvergence {
+        /// Which iteration.
+        what: String,
+        /// Iterations made.
+        iterations: usize,
+        /// The last residual norm.
+        residual: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
+    /// A non-finite number appeared.
+    #[error("{what}: a non-finite value appeared ({detail})")]
+    NonFinite {
+        /// Where.
+        what: String,
+        /// Details.
+        detail: String,
+    },
+}
+
+/// Any error of the program.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// Bad input.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// A numerical failure.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+}
+
+/// Result with [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

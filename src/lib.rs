@@ -1,0 +1,12 @@
+//! tiedarch: the dynamics of a tied-arch railway bridge under moving loads.
+//!
+//! Data flows one way: [`scenario`] → [`model`] → [`solvers`] and [`analyses`] → results.
+//! Nothing here draws; the visualiser depends on this core, never the reverse.
+
+pub mod analyses;
+pub mod assembly;
+pub mod elements;
+pub mod error;
+pub mod model;
+pub mod scenario;
+pub mod solvers;

@@ -1,0 +1,137 @@
+//! Sparse linear solves with faer: the symbolic factorisation is computed once per pattern
+//! and reused for every numeric factorisation.
+
+use crate::assembly::SparseMatrix;
+use crate::error::SolverError;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::{ColMut, MatMut, Side};
+
+/// A numeric factorisation ready to solve.
+#[derive(Debug)]
+pub enum Factorization {
+    /// Sparse Cholesky of a symmetric positive definite matrix.
+    Cholesky(Llt<usize, f64>),
+    /// Sparse LU with partial pivoting (non-symmetric or indefinite matrices).
+    Lu(Box<Lu<usize, f64>>),
+}
+
+impl Factorization {
+    /// Solves A x = b in place.
+    pub fn solve_in_place(&self, rhs: &mut [f64]) {
+        let col = ColMut::from_slice_mut(rhs);
+        match self {
+            Self::Cholesky(f) => f.solve_in_place(col),
+            Self::Lu(f) => f.solve_in_place(col),
+        }
+    }
+
+    /// Solves A X = B in place for several right-hand sides.
+    pub fn solve_mat_in_place(&self, rhs: MatMut<'_, f64>) {
+        match self {
+            Self::Cholesky(f) => f.solve_in_place(rhs),
+            Self::Lu(f) => f.solve_in_place(rhs),
+        }
+    }
+}
+
+/// Factorises matrices of one sparsity pattern, keeping the symbolic analyses.
+#[derive(Debug, Default)]
+pub struct LinearSolver {
+    cholesky: Option<SymbolicLlt<usize>>,
+    lu: Option<SymbolicLu<usize>>,
+}
+
+impl LinearSolver {
+    /// A solver with no symbolic analysis yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Cholesky of a symmetric matrix (only its lower triangle is read).
+    pub fn cholesky(&mut self, a: &SparseMatrix, what: &str) -> Result<Factorization, SolverError> {
+        let singular = |detail: String| SolverError::Singular {
+            what: what.to_string(),
+            detail,
+        };
+        if self.cholesky.is_none() {
+            self.cholesky = Some(
+                SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+                    .map_err(|e| singular(format!("{e:?}")))?,
+            );
+        }
+        let symbolic = self
+            .cholesky
+            .clone()
+            .ok_or_else(|| singular("no symbolic analysis".into()))?;
+        Llt::try_new_with_symbolic(symbolic, a.as_ref(), Side::Lower)
+            .map(Factorization::Cholesky)
+            .map_err(|e| singular(format!("not positive definite: {e:?}")))
+    }
+
+    /// LU of a general matrix.
+    pub fn lu(&mut self, a: &SparseMatrix, what: &str) -> Result<Factorization, SolverError> {
+        let singular = |detail: String| SolverError::Singular {
+            what: what.to_string(),
+            detail,
+        };
+        if self.lu.is_none() {
+            self.lu =
+                Some(SymbolicLu::try_new(a.symbolic()).map_err(|e| singular(format!("{e:?}")))?);
+        }
+        let symbolic = self
+            .lu
+            .clone()
+            .ok_or_else(|| singular("no symbolic analysis".into()))?;
+        Lu::try_new_with_symbolic(symbolic, a.as_ref())
+            .map(|f| Factorization::Lu(Box::new(f)))
+            .map_err(|e| singular(format!("{e:?}")))
+    }
+
+    /// Cholesky where the matrix is positive definite, LU otherwise.
+    pub fn factor_symmetric(
+        &mut self,
+        a: &SparseMatrix,
+        what: &str,
+    ) -> Result<Factorization, SolverError> {
+        self.cholesky(a, what).or_else(|_| self.lu(a, what))
+    }
+}
+
+/// y = A x for a sparse matrix.
+pub fn multiply(a: &SparseMatrix, x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; a.nrows()];
+    let col_ptr = a.symbolic().col_ptr();
+    let row_idx = a.symbolic().row_idx();
+    let val = a.val();
+    for (j, &xj) in x.iter().enumerate() {
+        if xj != 0.0 {
+            for k in col_ptr[j]..col_ptr[j + 1] {
+                y[row_idx[k]] += val[k] * xj;
+            }
+        }
+    }
+    y
+}
+
+/// A + s B for two matrices of the same pattern.
+pub fn add_scaled(a: &SparseMatrix, s: f64, b: &SparseMatrix) -> SparseMatrix {
+    let mut out = a.clone();
+    for (o, bv) in out.val_mut().iter_mut().zip(b.val()) {
+        *o += s * bv;
+    }
+    out
+}
+
+/// The diagonal of a sparse matrix.
+pub fn diagonal(a: &SparseMatrix) -> Vec<f64> {
+    let col_ptr = a.symbolic().col_ptr();
+    let row_idx = a.symbolic().row_idx();
+    (0..a.ncols())
+        .map(|j| {
+            (col_ptr[j]..col_ptr[j + 1])
+                .find(|&k| row_idx[k] == j)
+                .map_or(0.0, |k| a.val()[k])
+        })
+        .collect()
+}

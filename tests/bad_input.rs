@@ -1,0 +1,135 @@
+//! Bad input: each case gives one clear line naming the key, the value and what is
+//! allowed, exit code 2, and never a panic or a backtrace.
+
+use std::process::Command;
+
+fn tiedarch(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tiedarch"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_scenario(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("tiedarch-bad-input-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+/// Exit code 2 and a single `error:` line on stderr containing every expected fragment.
+fn rejects(args: &[&str], fragments: &[&str]) {
+    let (code, stdout, stderr) = tiedarch(args);
+    assert_eq!(code, 2, "args {args:?}: stderr {stderr}");
+    assert!(stdout.is_empty(), "nothing on stdout: {stdout}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+    for f in fragments {
+        assert!(lines[0].contains(f), "`{f}` missing from: {}", lines[0]);
+    }
+}
+
+#[test]
+fn malformed_toml() {
+    let path = temp_scenario("malformed.toml", "[bridge\nspan = 300\n");
+    rejects(
+        &["modal", "--scenario", &path],
+        &["not valid TOML", "malformed.toml", "line"],
+    );
+}
+
+#[test]
+fn unknown_key() {
+    let path = temp_scenario("unknown.toml", "[bridge]\nspam = 3\n");
+    rejects(
+        &["modal", "--scenario", &path],
+        &["bridge.spam", "3", "bridge.span"],
+    );
+    rejects(
+        &["static", "--set", "bridge.spam=3"],
+        &["bridge.spam", "bridge.span"],
+    );
+}
+
+#[test]
+fn negative_span() {
+    rejects(
+        &["modal", "--set", "bridge.span=-300"],
+        &["bridge.span", "-300", "50 to 600 m"],
+    );
+    let path = temp_scenario("negative.toml", "[bridge]\nspan = -300.0\n");
+    rejects(
+        &["static", "--scenario", &path],
+        &["bridge.span", "-300", "50 to 600 m"],
+    );
+}
+
+#[test]
+fn zero_hangers() {
+    rejects(
+        &["modal", "--set", "bridge.hangers=0"],
+        &["bridge.hangers", "0", "whole number from 3"],
+    );
+}
+
+#[test]
+fn zero_stiffness_ratio() {
+    rejects(
+        &["modal", "--set", "bridge.eps_f=0"],
+        &["bridge.eps_f", "0", "0.01 to 1"],
+    );
+}
+
+#[test]
+fn non_numeric_set() {
+    rejects(
+        &["modal", "--set", "bridge.span=abc"],
+        &["bridge.span", "abc", "a number"],
+    );
+    rejects(&["modal", "--set", "bridge.span"], &["--set", "key=value"]);
+}
+
+#[test]
+fn missing_scenario_file() {
+    rejects(
+        &["modal", "--scenario", "/no/such/file.toml"],
+        &["/no/such/file.toml", "not found", "paper-300"],
+    );
+}
+
+#[test]
+fn cross_field_checks() {
+    // B = B/L · L must be at least 5 m, and |e| at most B/2.
+    rejects(
+        &["modal", "--set", "bridge.width_ratio=0.01"],
+        &["bridge.width_ratio", "5 m"],
+    );
+    rejects(
+        &["modal", "--set", "load.eccentricity=11"],
+        &["load.eccentricity", "11", "B/2"],
+    );
+}
+
+#[test]
+fn good_input_gives_json() {
+    let (code, stdout, stderr) =
+        tiedarch(&["modal", "--scenario", "beam", "--modes", "3", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["scenario"], "beam");
+    assert_eq!(v["modes"].as_array().unwrap().len(), 3);
+    for key in ["index", "frequency_hz", "period_s", "class"] {
+        assert!(v["modes"][0].get(key).is_some(), "{key}");
+    }
+}
