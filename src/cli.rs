@@ -18,8 +18,9 @@ use tiedarch::scenario::{Scenario, keys};
     about = "Tied-arch railway bridges under moving loads: modes, dead-load state, DAFs"
 )]
 struct Cli {
+    /// With no subcommand the visualiser opens (when built with the `gui` feature).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Args, Clone)]
@@ -50,12 +51,120 @@ enum Command {
         #[command(flatten)]
         scenario: ScenarioArgs,
     },
+    /// Open the interactive visualiser (the default with no subcommand).
+    #[cfg(feature = "gui")]
+    Gui {
+        /// Built-in scenario name (paper-300, beam) or path of a TOML file.
+        #[arg(long, default_value = "paper-300")]
+        scenario: String,
+    },
+    /// Render the 3D view offscreen (same wgpu pipeline, no window) to a PNG.
+    #[cfg(feature = "gui")]
+    Snapshot(SnapshotArgs),
     /// The scenario keys with their units, meanings, ranges and defaults.
     Keys {
         /// As a Markdown table.
         #[arg(long)]
         markdown: bool,
     },
+}
+
+#[cfg(feature = "gui")]
+#[derive(Args)]
+struct SnapshotArgs {
+    /// Built-in scenario name (paper-300, beam) or path of a TOML file.
+    #[arg(long, default_value = "paper-300")]
+    scenario: String,
+    /// Mass model: mfm, sa, nsa or nsa-c.
+    #[arg(long, default_value = "nsa")]
+    model: String,
+    /// Speed parameter ϑ.
+    #[arg(long, default_value_t = 1.52)]
+    theta: f64,
+    /// Stop at this time, s.
+    #[arg(long, conflicts_with = "at_front")]
+    at_time: Option<f64>,
+    /// Stop when the strip's front reaches this X1, m (default: midspan).
+    #[arg(long)]
+    at_front: Option<f64>,
+    /// Image width, px.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Image height, px.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Displacement exaggeration.
+    #[arg(long, default_value_t = 20.0)]
+    exaggeration: f64,
+    /// Output PNG.
+    #[arg(long)]
+    out: std::path::PathBuf,
+}
+
+#[cfg(feature = "gui")]
+/// `Err` is bad input; `Ok(Err(..))` a rendering failure (exit code 4).
+fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
+    use tiedarch::app::model_choice::MassModel;
+    use tiedarch::app::snapshot::{self, SnapshotRequest};
+    use tiedarch::app::solver::Until;
+    let bad = |key: &str, value: String, allowed: &str| {
+        Error::Input(tiedarch::error::InputError::invalid(
+            key,
+            value,
+            allowed.to_string(),
+        ))
+    };
+    let model = match args.model.to_ascii_lowercase().as_str() {
+        "mfm" => MassModel::Mfm,
+        "sa" => MassModel::Sa,
+        "nsa" => MassModel::Nsa,
+        "nsa-c" | "nsac" => MassModel::NsaC,
+        _ => return Err(bad("--model", args.model, "one of mfm, sa, nsa, nsa-c")),
+    };
+    if !(args.theta.is_finite() && args.theta > 0.0 && args.theta <= 10.0) {
+        return Err(bad(
+            "--theta",
+            args.theta.to_string(),
+            "a number greater than 0 and at most 10",
+        ));
+    }
+    if !(args.exaggeration.is_finite() && args.exaggeration >= 0.0) {
+        return Err(bad(
+            "--exaggeration",
+            args.exaggeration.to_string(),
+            "a number ≥ 0",
+        ));
+    }
+    let scenario = Scenario::load(&args.scenario, &[])?;
+    let until = match (args.at_time, args.at_front) {
+        (Some(t), _) => Until::Time(t),
+        (None, Some(x)) => Until::Front(x),
+        (None, None) => Until::Front(0.5 * scenario.bridge.span),
+    };
+    let request = SnapshotRequest {
+        scenario,
+        model,
+        theta: args.theta,
+        until,
+        width: args.width,
+        height: args.height,
+        exaggeration: args.exaggeration,
+        quantity: tiedarch::render::geometry::Quantity::AxialForce,
+        preset: tiedarch::render::camera::ViewPreset::Perspective,
+    };
+    let image = match snapshot::render(&request) {
+        Ok(image) => image,
+        Err(e) => return Ok(Err(e)),
+    };
+    if let Err(e) = image.save(&args.out) {
+        return Err(bad(
+            "--out",
+            args.out.display().to_string(),
+            &format!("a writable PNG path ({e})"),
+        ));
+    }
+    println!("wrote {}", args.out.display());
+    Ok(Ok(()))
 }
 
 #[derive(Serialize)]
@@ -77,8 +186,10 @@ fn print_json(value: &impl Serialize) {
     }
 }
 
-fn run(cli: Cli) -> Result<(), Error> {
-    match cli.command {
+fn run(command: Command) -> Result<(), Error> {
+    match command {
+        #[cfg(feature = "gui")]
+        Command::Gui { .. } | Command::Snapshot(_) => {}
         Command::Modal { scenario, modes } => {
             let bridge = load(&scenario)?;
             let found = modal::modes(&bridge, modes as usize)?;
@@ -176,10 +287,16 @@ fn run(cli: Cli) -> Result<(), Error> {
     Ok(())
 }
 
-/// Runs the CLI and maps errors to exit codes.
-pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
+/// `Err` is bad input; `Ok(Err(..))` a window failure (exit code 4).
+#[cfg(feature = "gui")]
+fn gui(scenario: &str) -> Result<Result<(), String>, Error> {
+    let mut options = tiedarch::app::AppOptions::paper_300()?;
+    options.scenario = Scenario::load(scenario, &[])?;
+    Ok(tiedarch::app::run_native(options))
+}
+
+fn report(result: Result<(), Error>) -> ExitCode {
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Error::Input(e)) => {
             eprintln!("error: {e}");
@@ -189,5 +306,38 @@ pub fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(3)
         }
+    }
+}
+
+/// Reports the visualiser's commands: input errors as usual, display failures with 4.
+#[cfg(feature = "gui")]
+fn report_gui(result: Result<Result<(), String>, Error>) -> ExitCode {
+    match result {
+        Ok(Err(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(4)
+        }
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Err(e) => report(Err(e)),
+    }
+}
+
+/// Runs the CLI and maps errors to exit codes (4: the window or the offscreen renderer
+/// failed).
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        #[cfg(feature = "gui")]
+        None => report_gui(gui("paper-300")),
+        #[cfg(not(feature = "gui"))]
+        None => {
+            eprintln!("error: give a subcommand (see --help); this build has no visualiser");
+            ExitCode::from(2)
+        }
+        #[cfg(feature = "gui")]
+        Some(Command::Gui { scenario }) => report_gui(gui(&scenario)),
+        #[cfg(feature = "gui")]
+        Some(Command::Snapshot(args)) => report_gui(snapshot(args)),
+        Some(command) => report(run(command)),
     }
 }

@@ -10,3 +10,8 @@ pub mod error;
 pub mod model;
 pub mod scenario;
 pub mod solvers;
+
+#[cfg(feature = "gui")]
+pub mod app;
+#[cfg(feature = "gui")]
+pub mod render;

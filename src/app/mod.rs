@@ -1,0 +1,416 @@
+//! The interactive visualiser (eframe + egui, wgpu backend): panels for the scenario, the
+//! bridge parameters, the speed and the mass model; the 3D view; live plots. The solver
+//! runs on its own thread ([`solver`]); the UI only reads its snapshots and sends commands.
+
+pub mod model_choice;
+pub mod panels;
+pub mod plots;
+pub mod snapshot;
+pub mod solver;
+pub mod view3d;
+
+use crate::render::camera::OrbitCamera;
+use crate::render::geometry::{FieldState, MemberField, Quantity, RibbonVertex};
+use crate::render::scene::{self, Colouring, Legend, SceneInput, Strip};
+use crate::scenario::Scenario;
+use eframe::egui;
+use solver::{RunSettings, Snapshot, SolverHandle};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Options the app starts with.
+#[derive(Debug, Clone)]
+pub struct AppOptions {
+    /// Scenario to open.
+    pub scenario: Scenario,
+    /// Run settings.
+    pub settings: RunSettings,
+    /// Start playing at once.
+    pub autoplay: bool,
+    /// Deterministic mode for tests: animations use egui's (mocked) clock only.
+    pub deterministic: bool,
+}
+
+impl AppOptions {
+    /// paper-300, NSA at ϑ = 1.52, playing.
+    pub fn paper_300() -> Result<Self, crate::error::InputError> {
+        Ok(Self {
+            scenario: Scenario::load("paper-300", &[])?,
+            settings: RunSettings::default(),
+            autoplay: true,
+            deterministic: false,
+        })
+    }
+}
+
+/// Which plot the bottom panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlotTab {
+    /// Time history with the quasi-static reference, and the running DAF.
+    History,
+    /// DAF versus ϑ.
+    DafCurve,
+    /// Amplitude spectrum of the acceleration.
+    Spectrum,
+    /// Mode viewer.
+    Modes,
+}
+
+impl PlotTab {
+    /// Every tab.
+    pub const ALL: [Self; 4] = [Self::History, Self::DafCurve, Self::Spectrum, Self::Modes];
+
+    /// Tab label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::History => "Time history",
+            Self::DafCurve => "DAF vs θ",
+            Self::Spectrum => "Spectrum",
+            Self::Modes => "Modes",
+        }
+    }
+}
+
+/// The response shown in the time history and the spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Response {
+    /// Girder at 0.5 L.
+    GirderMid,
+    /// Girder at 0.75 L.
+    GirderThreeQuarter,
+    /// Arch crown.
+    Crown,
+}
+
+impl Response {
+    /// Every response.
+    pub const ALL: [Self; 3] = [Self::GirderMid, Self::GirderThreeQuarter, Self::Crown];
+
+    /// Label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::GirderMid => "girder U3 at 0.5 L",
+            Self::GirderThreeQuarter => "girder U3 at 0.75 L",
+            Self::Crown => "arch crown U3",
+        }
+    }
+}
+
+/// What the 3D view and the plots are set to; everything the user can change that is
+/// not a solver command.
+#[derive(Debug, Clone)]
+pub struct ViewState {
+    /// Camera.
+    pub camera: OrbitCamera,
+    /// Displacement exaggeration.
+    pub exaggeration: f64,
+    /// Colouring quantity.
+    pub quantity: Quantity,
+    /// Show the undeformed ghost.
+    pub ghost: bool,
+    /// Bottom panel tab.
+    pub tab: PlotTab,
+    /// Selected response.
+    pub response: Response,
+    /// Mode shown by the mode viewer (index into the modes), when the Modes tab is open.
+    pub mode: usize,
+    /// Animate the mode shape.
+    pub animate_mode: bool,
+}
+
+/// Frame-time statistics for the debug readout.
+#[derive(Debug, Clone, Default)]
+pub struct FrameStats {
+    /// CPU time of the last frames' `ui`, ms (ring buffer).
+    pub recent_ms: Vec<f32>,
+    /// Largest of `recent_ms`.
+    pub max_ms: f32,
+    /// Mean of `recent_ms`.
+    pub mean_ms: f32,
+    /// Frames drawn.
+    pub frames: u64,
+}
+
+impl FrameStats {
+    fn push(&mut self, ms: f32) {
+        if self.recent_ms.len() >= 120 {
+            self.recent_ms.remove(0);
+        }
+        self.recent_ms.push(ms);
+        self.frames += 1;
+        self.max_ms = self.recent_ms.iter().copied().fold(0.0, f32::max);
+        self.mean_ms = self.recent_ms.iter().sum::<f32>() / self.recent_ms.len() as f32;
+    }
+}
+
+/// The fixed geometry of the current bridge, rebuilt when a new bridge arrives.
+struct GeometryCache {
+    generation: u64,
+    field: MemberField,
+    serial: u64,
+    state: FieldState,
+    mode_key: Option<(usize, u64)>,
+    mode_state: FieldState,
+}
+
+/// The eframe application.
+pub struct TiedArchApp {
+    /// Solver thread handle.
+    pub solver: SolverHandle,
+    /// View settings.
+    pub view: ViewState,
+    /// Frame statistics.
+    pub stats: FrameStats,
+    /// The parameter panel's edit buffers.
+    pub panel: panels::PanelState,
+    settings: RunSettings,
+    playback_rate: f64,
+    geometry: Option<GeometryCache>,
+    gpu: bool,
+    deterministic: bool,
+    frame_log: bool,
+    last_frame_log: Instant,
+}
+
+impl TiedArchApp {
+    /// Builds the app: installs the wgpu pipeline and starts the solver thread.
+    pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> std::io::Result<Self> {
+        let gpu = view3d::install(cc);
+        let ctx = cc.egui_ctx.clone();
+        let solver = SolverHandle::spawn(
+            options.scenario.clone(),
+            options.settings,
+            options.autoplay,
+            Box::new(move || ctx.request_repaint()),
+        )?;
+        let b = &options.scenario.bridge;
+        Ok(Self {
+            solver,
+            view: ViewState {
+                camera: OrbitCamera::framing(b.span as f32, (b.span * b.rise_ratio) as f32),
+                exaggeration: 20.0,
+                quantity: Quantity::AxialForce,
+                ghost: true,
+                tab: PlotTab::History,
+                response: Response::GirderMid,
+                mode: 0,
+                animate_mode: true,
+            },
+            stats: FrameStats::default(),
+            panel: panels::PanelState::new(&options.scenario),
+            settings: options.settings,
+            playback_rate: solver::DEFAULT_PLAYBACK_RATE,
+            geometry: None,
+            gpu,
+            deterministic: options.deterministic,
+            frame_log: std::env::var_os("TIEDARCH_FRAME_LOG").is_some(),
+            last_frame_log: Instant::now(),
+        })
+    }
+
+    /// The run settings the UI holds (what it last sent).
+    pub fn settings(&self) -> RunSettings {
+        self.settings
+    }
+
+    /// Sends new run settings (restarts the run from the dead-load state).
+    pub fn set_settings(&mut self, settings: RunSettings) {
+        if settings != self.settings {
+            self.settings = settings;
+            self.solver.send(solver::Command::SetRun(settings));
+        }
+    }
+
+    /// Whether the 3D view can draw (a wgpu renderer was found).
+    pub fn has_gpu(&self) -> bool {
+        self.gpu
+    }
+
+    fn refresh_geometry(&mut self, snap: &Snapshot) {
+        let Some(bridge) = snap.bridge.as_ref() else {
+            return;
+        };
+        let stale = self
+            .geometry
+            .as_ref()
+            .is_none_or(|g| g.generation != snap.bridge_generation);
+        if stale {
+            let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
+            self.view.camera.span = field.span as f32;
+            self.view.camera.height = field.height as f32;
+            self.geometry = Some(GeometryCache {
+                generation: snap.bridge_generation,
+                field,
+                serial: u64::MAX,
+                state: FieldState::default(),
+                mode_key: None,
+                mode_state: FieldState::default(),
+            });
+        }
+        let Some(g) = self.geometry.as_mut() else {
+            return;
+        };
+        if g.serial != snap.serial && snap.displacement.len() == bridge.model.n_equations {
+            g.state = g.field.evaluate(
+                &bridge.model,
+                &snap.displacement,
+                Some((&snap.beam_axial, &snap.cable_axial)),
+            );
+            g.serial = snap.serial;
+        }
+    }
+
+    /// The vertices and legend of this frame.
+    fn scene(&mut self, snap: &Snapshot, time: f64) -> (Vec<RibbonVertex>, Option<Legend>) {
+        let Some(bridge) = snap.bridge.as_ref() else {
+            return (Vec::new(), None);
+        };
+        let Some(g) = self.geometry.as_mut() else {
+            return (Vec::new(), None);
+        };
+        if self.view.tab == PlotTab::Modes
+            && let Some(mode) = snap.modes.get(self.view.mode)
+        {
+            let key = (self.view.mode, snap.bridge_generation);
+            if g.mode_key != Some(key) {
+                g.mode_state = g.field.evaluate(&bridge.model, &mode.shape, None);
+                // Scale so that the largest displacement is 1 m before the exaggeration.
+                let largest = g
+                    .mode_state
+                    .displacement
+                    .iter()
+                    .map(|d| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+                    .filter(|v| v.is_finite())
+                    .fold(0.0, f64::max);
+                if largest > 0.0 {
+                    for d in &mut g.mode_state.displacement {
+                        for c in d.iter_mut() {
+                            *c /= largest;
+                        }
+                    }
+                }
+                g.mode_key = Some(key);
+            }
+            // Shown at 5 % of the span at the peak of the cycle.
+            let phase = if self.view.animate_mode {
+                (2.0 * std::f64::consts::PI * 0.5 * time).sin()
+            } else {
+                1.0
+            };
+            let input = SceneInput {
+                field: &g.field,
+                state: Some(&g.mode_state),
+                exaggeration: 0.05 * g.field.span * phase,
+                colouring: Colouring::Displacement,
+                ghost: self.view.ghost,
+                strip: None,
+                overlays: &[],
+            };
+            return scene::build(&input);
+        }
+        let colouring = match self.view.quantity {
+            Quantity::Daf => Colouring::HangerDaf(&snap.hanger_daf),
+            q => Colouring::Quantity(q),
+        };
+        let input = SceneInput {
+            field: &g.field,
+            state: (g.serial != u64::MAX).then_some(&g.state),
+            exaggeration: self.view.exaggeration,
+            colouring,
+            ghost: self.view.ghost,
+            strip: Some(Strip {
+                front: snap.strip_front,
+                length: snap.strip_length,
+                eccentricity: bridge.scenario.load.eccentricity,
+            }),
+            overlays: &[],
+        };
+        scene::build(&input)
+    }
+}
+
+impl eframe::App for TiedArchApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started = Instant::now();
+        let snap = self.solver.latest();
+        self.refresh_geometry(&snap);
+        let time = ui.input(|i| i.time);
+        egui::Panel::top("status").show(ui, |ui| panels::status_ui(ui, self, &snap));
+        egui::Panel::left("controls")
+            .default_size(330.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panels::controls_ui(ui, self, &snap));
+            });
+        egui::Panel::bottom("plots")
+            .exact_size(260.0)
+            .resizable(true)
+            .show(ui, |ui| plots::plots_ui(ui, self, &snap));
+        let (vertices, legend) = self.scene(&snap, time);
+        let gpu = self.gpu;
+        egui::CentralPanel::default().show(ui, |ui| {
+            panels::view_toolbar_ui(ui, self);
+            if let solver::RunStatus::Diverged { time, cause } = &snap.status {
+                panels::banner(
+                    ui,
+                    &format!(
+                        "The run diverged at t = {time:.3} s: {cause}. Showing the last good state."
+                    ),
+                );
+            }
+            if let solver::RunStatus::Rejected(why) = &snap.status {
+                panels::banner(ui, &format!("The bridge could not be built: {why}"));
+            }
+            view3d::view_ui(
+                ui,
+                &mut self.view.camera,
+                Arc::new(vertices),
+                legend.as_ref(),
+                gpu,
+            );
+        });
+        let busy = matches!(
+            snap.status,
+            solver::RunStatus::Playing | solver::RunStatus::Building
+        ) || snap.sweep.is_some();
+        if self.view.tab == PlotTab::Modes && self.view.animate_mode && !self.deterministic {
+            ui.ctx().request_repaint();
+        } else if busy && !self.deterministic {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
+        let ms = started.elapsed().as_secs_f32() * 1e3;
+        self.stats.push(ms);
+        if self.frame_log && self.last_frame_log.elapsed().as_secs_f32() > 1.0 {
+            self.last_frame_log = Instant::now();
+            eprintln!(
+                "frame: mean {:.2} ms, max {:.2} ms over {} frames; solver {:.0} steps/s; sweep {:?}",
+                self.stats.mean_ms,
+                self.stats.max_ms,
+                self.stats.recent_ms.len(),
+                snap.steps_per_second,
+                snap.sweep
+            );
+        }
+    }
+}
+
+/// Opens the window (wgpu backend) and runs the app until it is closed.
+pub fn run_native(options: AppOptions) -> Result<(), String> {
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("tiedarch: tied-arch bridge under a moving train")
+            .with_inner_size([1280.0, 720.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "tiedarch",
+        native,
+        Box::new(move |cc| {
+            let app = TiedArchApp::new(cc, options)?;
+            Ok(Box::new(app) as Box<dyn eframe::App>)
+        }),
+    )
+    .map_err(|e| e.to_string())
+}

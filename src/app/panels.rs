@@ -1,0 +1,281 @@
+//! The egui panels: status and debug readout, scenario and bridge parameters (checked
+//! against the key table before they are sent), speed, mass model and its terms, playback.
+
+use super::TiedArchApp;
+use super::model_choice::{MassModel, TERM_INFO};
+use super::solver::{Command, RunStatus, Snapshot};
+use crate::render::camera::ViewPreset;
+use crate::render::geometry::Quantity;
+use crate::scenario::{BUILTINS, Scenario, keys};
+use eframe::egui;
+
+/// The bridge parameters offered in the panel: (key, label).
+pub const PARAMETERS: [(&str, &str); 10] = [
+    ("bridge.eps_f", "εF = I2^A / I2^G"),
+    ("bridge.eps_a", "εA = A^A / A^G"),
+    ("bridge.hangers", "m, hangers per plane"),
+    ("load.lp_ratio", "L_p / L"),
+    ("load.eccentricity", "e, eccentricity [m]"),
+    ("bridge.rise_ratio", "f / L"),
+    ("damping.rayleigh_a", "Rayleigh a [1/s]"),
+    ("damping.rayleigh_b", "Rayleigh b [s]"),
+    ("run.rho_inf", "ρ∞ (generalized-α)"),
+    ("bridge.span", "L, span [m]"),
+];
+
+/// Edit buffers of the parameter panel.
+#[derive(Debug, Clone)]
+pub struct PanelState {
+    /// Scenario name (built-in) chosen.
+    pub scenario_name: String,
+    /// The scenario the solver was last given (values shown).
+    pub scenario: Scenario,
+    /// Text of each parameter field, by [`PARAMETERS`] index.
+    pub text: Vec<String>,
+    /// Why the text of a field is rejected, if it is.
+    pub error: Vec<Option<String>>,
+}
+
+impl PanelState {
+    /// Buffers filled from a scenario.
+    pub fn new(scenario: &Scenario) -> Self {
+        let text = PARAMETERS
+            .iter()
+            .map(|(k, _)| current_value(scenario, k))
+            .collect();
+        Self {
+            scenario_name: scenario.name.clone(),
+            scenario: scenario.clone(),
+            text,
+            error: vec![None; PARAMETERS.len()],
+        }
+    }
+}
+
+/// A key's value in a scenario, as TOML text.
+pub fn current_value(scenario: &Scenario, key: &str) -> String {
+    let Ok(value) = toml::Value::try_from(scenario) else {
+        return String::new();
+    };
+    let mut v = &value;
+    for part in key.split('.') {
+        match v.get(part) {
+            Some(next) => v = next,
+            None => return String::new(),
+        }
+    }
+    match v {
+        toml::Value::Float(x) => format!("{x}"),
+        other => other.to_string(),
+    }
+}
+
+/// Checks a new value for a key the way the solver will: the key's range from
+/// [`keys::KEYS`], then the whole scenario's consistency. Returns the new scenario.
+pub fn check_parameter(scenario: &Scenario, key: &str, text: &str) -> Result<Scenario, String> {
+    let spec = keys::spec(key).ok_or_else(|| format!("unknown key {key}"))?;
+    keys::parse_value(spec, text).map_err(|e| e.to_string())?;
+    let current = toml::to_string(scenario).map_err(|e| e.to_string())?;
+    Scenario::from_toml(
+        &scenario.name,
+        &current,
+        &[format!("{key}={}", text.trim())],
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// A red banner across the view.
+pub fn banner(ui: &mut egui::Ui, text: &str) {
+    egui::Frame::new()
+        .fill(egui::Color32::from_rgb(120, 20, 20))
+        .inner_margin(6.0)
+        .show(ui, |ui| {
+            ui.colored_label(egui::Color32::WHITE, text);
+        });
+}
+
+/// The top bar: scenario, status, time, and the debug readout.
+pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
+    ui.horizontal(|ui| {
+        ui.strong("tiedarch");
+        let name = snap
+            .bridge
+            .as_ref()
+            .map_or("…".to_string(), |b| b.scenario.name.clone());
+        ui.label(format!("scenario {name}"));
+        ui.separator();
+        let status = match &snap.status {
+            RunStatus::Building => "building the dead-load state…".to_string(),
+            RunStatus::Paused => "paused".into(),
+            RunStatus::Playing => "playing".into(),
+            RunStatus::Finished => "finished".into(),
+            RunStatus::Diverged { time, .. } => format!("diverged at {time:.3} s"),
+            RunStatus::Rejected(_) => "rejected".into(),
+        };
+        ui.label(format!(
+            "{} θ = {:.2}: {status}; t = {:.2} / {:.2} s, front at {:.1} m",
+            snap.settings.model.name(),
+            snap.settings.theta,
+            snap.time,
+            snap.end_time,
+            snap.strip_front
+        ));
+        ui.separator();
+        ui.label(format!(
+            "frame {:.1} ms (max {:.1}), solver {:.0} steps/s",
+            app.stats.mean_ms, app.stats.max_ms, snap.steps_per_second
+        ));
+        if let Some(s) = snap.sweep {
+            ui.separator();
+            ui.label(format!("sweep {}/{}", s.done, s.total));
+        }
+    });
+    ui.small(format!("passage: {}", snap.engine));
+}
+
+/// The toolbar above the 3D view: presets, exaggeration, colouring, ghost.
+pub fn view_toolbar_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
+    ui.horizontal_wrapped(|ui| {
+        for p in ViewPreset::ALL {
+            if ui.button(p.label()).clicked() {
+                app.view.camera.apply(p);
+            }
+        }
+        if ui.button("Reset view").clicked() {
+            app.view.camera.apply(ViewPreset::Perspective);
+        }
+        ui.separator();
+        ui.add(
+            egui::Slider::new(&mut app.view.exaggeration, 1.0..=2000.0)
+                .logarithmic(true)
+                .text("exaggeration ×"),
+        );
+        ui.separator();
+        egui::ComboBox::from_label("colour by")
+            .selected_text(app.view.quantity.label())
+            .show_ui(ui, |ui| {
+                for q in Quantity::ALL {
+                    ui.selectable_value(&mut app.view.quantity, q, q.label());
+                }
+            });
+        ui.checkbox(&mut app.view.ghost, "undeformed ghost");
+    });
+}
+
+/// The left panel.
+pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
+    ui.heading("Scenario");
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("built-in")
+            .selected_text(app.panel.scenario_name.clone())
+            .show_ui(ui, |ui| {
+                for (name, _) in BUILTINS {
+                    if ui
+                        .selectable_label(app.panel.scenario_name == *name, *name)
+                        .clicked()
+                        && app.panel.scenario_name != *name
+                        && let Ok(s) = Scenario::load(name, &[])
+                    {
+                        app.panel = super::panels::PanelState::new(&s);
+                        app.solver.send(Command::LoadScenario(Box::new(s)));
+                    }
+                }
+            });
+    });
+    ui.add_space(4.0);
+    ui.heading("Bridge parameters");
+    ui.small("A change rebuilds the bridge and restarts from the dead-load state.");
+    egui::Grid::new("parameters").num_columns(2).show(ui, |ui| {
+        for (i, (key, label)) in PARAMETERS.iter().enumerate() {
+            let name = ui
+                .label(*label)
+                .on_hover_text(keys::spec(key).map_or(String::new(), |s| {
+                    format!("{}: {} ({})", s.key, s.meaning, keys::allowed(s))
+                }));
+            let edit = ui
+                .add(
+                    egui::TextEdit::singleline(&mut app.panel.text[i])
+                        .desired_width(90.0)
+                        .id_salt(key),
+                )
+                .labelled_by(name.id);
+            if edit.changed() {
+                app.panel.error[i] =
+                    check_parameter(&app.panel.scenario, key, &app.panel.text[i]).err();
+            }
+            if (edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)))
+                && app.panel.error[i].is_none()
+                && app.panel.text[i].trim() != current_value(&app.panel.scenario, key)
+                && let Ok(s) = check_parameter(&app.panel.scenario, key, &app.panel.text[i])
+            {
+                app.panel.scenario = s;
+                app.solver.send(Command::SetParameter {
+                    key: key.to_string(),
+                    value: app.panel.text[i].trim().to_string(),
+                });
+            }
+            ui.end_row();
+            if let Some(e) = &app.panel.error[i] {
+                ui.label("");
+                ui.colored_label(egui::Color32::from_rgb(255, 110, 110), e);
+                ui.end_row();
+            }
+        }
+    });
+    ui.small("Type a value and press Enter; rejected values are not sent.");
+    ui.add_space(6.0);
+    ui.heading("Speed");
+    let mut settings = app.settings();
+    let scale = snap.speed_scale;
+    ui.add(egui::Slider::new(&mut settings.theta, 0.1..=3.0).text("θ"));
+    let c = settings.theta * scale;
+    ui.label(format!("c = {c:.1} m/s = {:.0} km/h", c * 3.6));
+    ui.add_space(6.0);
+    ui.heading("Mass model");
+    ui.horizontal(|ui| {
+        for m in MassModel::ALL {
+            if ui
+                .selectable_label(settings.model == m && settings.terms == m.terms(), m.name())
+                .clicked()
+            {
+                settings.model = m;
+                settings.terms = m.terms();
+            }
+        }
+    });
+    for info in &TERM_INFO {
+        ui.horizontal(|ui| {
+            ui.checkbox((info.field)(&mut settings.terms), info.name);
+            ui.small(info.explanation);
+        });
+    }
+    app.set_settings(settings);
+    ui.add_space(6.0);
+    ui.heading("Playback");
+    ui.horizontal(|ui| {
+        if ui.button("Play").clicked() {
+            app.solver.send(Command::Play);
+        }
+        if ui.button("Pause").clicked() {
+            app.solver.send(Command::Pause);
+        }
+        if ui.button("Step").clicked() {
+            app.solver.send(Command::Step(1));
+        }
+        if ui.button("Reset").clicked() {
+            app.solver.send(Command::Reset);
+        }
+    });
+    let mut rate = app.playback_rate;
+    if ui
+        .add(
+            egui::Slider::new(&mut rate, 0.01..=10.0)
+                .logarithmic(true)
+                .text("playback rate (sim s / s)"),
+        )
+        .changed()
+    {
+        app.playback_rate = rate;
+        app.solver.send(Command::SetPlaybackRate(rate));
+    }
+}

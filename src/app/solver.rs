@@ -1,0 +1,852 @@
+//! The solver thread: it owns the analysis, takes typed [`Command`]s over a channel and
+//! publishes immutable [`Snapshot`]s behind an `Arc`, waking the UI through a callback it
+//! was handed (the UI passes `ctx.request_repaint`, so this module never names egui). The
+//! UI never waits on it: it reads the latest snapshot and sends commands.
+//!
+//! The run it drives is the strip's passage at the chosen speed. Until the transient
+//! solver (`tiedarch::solvers::transient`) is merged, the passage is the quasi-static
+//! one: at every step the strip's load is solved on the prestressed dead-load tangent
+//! (a linear increment about the dead state), which is also the reference that DAFs are
+//! taken against.
+
+use super::model_choice::{MassModel, Terms};
+use crate::analyses::modal::{self, Mode};
+use crate::analyses::prestressed::PrestressedBridge;
+use crate::analyses::static_live;
+use crate::error::{Error, SolverError};
+use crate::scenario::Scenario;
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// Playback rate at start, simulated s per wall s: paper-300's passage at θ = 1.52 takes
+/// about 1.3 s, so it is shown ten times slower.
+pub const DEFAULT_PLAYBACK_RATE: f64 = 0.1;
+
+/// Number of modes computed for the mode viewer and the spectrum lines.
+pub const MODE_COUNT: usize = 12;
+
+/// The run's settings that the user picks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Mass model preset.
+    pub model: MassModel,
+    /// Its terms (a preset's, or switched one by one).
+    pub terms: Terms,
+    /// Speed parameter ϑ (paper eq. 13).
+    pub theta: f64,
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self {
+            model: MassModel::Nsa,
+            terms: MassModel::Nsa.terms(),
+            theta: 1.52,
+        }
+    }
+}
+
+/// A command to the solver thread.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Build a new bridge from a scenario (restarts from the dead-load state).
+    LoadScenario(Box<Scenario>),
+    /// Change one scenario key (a key of `tiedarch::scenario::keys::KEYS`, value as TOML
+    /// text); the bridge is rebuilt and the run restarts from the dead-load state.
+    SetParameter {
+        /// Dotted key.
+        key: String,
+        /// Value, as written in TOML.
+        value: String,
+    },
+    /// Change the run's settings (restarts from the dead-load state).
+    SetRun(RunSettings),
+    /// Advance in (scaled) real time.
+    Play,
+    /// Stop advancing.
+    Pause,
+    /// Advance this many time steps, then pause.
+    Step(usize),
+    /// Back to the dead-load state at t = 0.
+    Reset,
+    /// Simulated seconds per wall-clock second.
+    SetPlaybackRate(f64),
+    /// Run whole passages at these ϑ for these models in the background, filling the DAF
+    /// curve.
+    Sweep {
+        /// Speeds.
+        thetas: Vec<f64>,
+        /// Models.
+        models: Vec<MassModel>,
+    },
+    /// Stop the thread.
+    Shutdown,
+}
+
+/// What the run is doing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunStatus {
+    /// Building the bridge (dead-load state and modes).
+    Building,
+    /// Ready or paused.
+    Paused,
+    /// Advancing.
+    Playing,
+    /// The strip has left and the observation time is over.
+    Finished,
+    /// The run diverged; the snapshot keeps the last good state.
+    Diverged {
+        /// Time of the failed step, s.
+        time: f64,
+        /// Why.
+        cause: String,
+    },
+    /// The scenario could not be built (the previous bridge stays).
+    Rejected(String),
+}
+
+/// Time series of a run, one entry per step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct History {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Strip front X1, m.
+    pub front: Vec<f64>,
+    /// Girder U3 at 0.5 L, m (relative to the dead state).
+    pub girder_u3_050: Vec<f64>,
+    /// Girder U3 at 0.75 L, m.
+    pub girder_u3_075: Vec<f64>,
+    /// Girder vertical acceleration at 0.5 L, m/s².
+    pub girder_acc_050: Vec<f64>,
+    /// Girder vertical acceleration at 0.75 L, m/s².
+    pub girder_acc_075: Vec<f64>,
+    /// Crown U3 (mean of the ribs), m.
+    pub crown_u3: Vec<f64>,
+}
+
+/// A point of the DAF-versus-ϑ curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DafPoint {
+    /// Mass model.
+    pub model: MassModel,
+    /// ϑ.
+    pub theta: f64,
+    /// DAF of the girder's midspan deflection: max |U3| dynamic / max |U3| quasi-static.
+    pub daf: f64,
+}
+
+/// Progress of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepProgress {
+    /// Runs done.
+    pub done: usize,
+    /// Runs in all.
+    pub total: usize,
+}
+
+/// An immutable picture of the solver's state, published after changes.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    /// Increases with every publication.
+    pub serial: u64,
+    /// Increases with every new bridge (the renderer rebuilds its fixed geometry then).
+    pub bridge_generation: u64,
+    /// The bridge (None until the first one is built).
+    pub bridge: Option<Arc<PrestressedBridge>>,
+    /// Its lowest modes.
+    pub modes: Arc<Vec<Mode>>,
+    /// The run's settings.
+    pub settings: RunSettings,
+    /// Strip speed c = ϑ · speed_scale, m/s.
+    pub speed_mps: f64,
+    /// Speed per unit ϑ, m/s.
+    pub speed_scale: f64,
+    /// Status.
+    pub status: RunStatus,
+    /// Which analysis drives the passage, in words.
+    pub engine: &'static str,
+    /// Time, s.
+    pub time: f64,
+    /// Time at which the run ends, s.
+    pub end_time: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Strip front X1, m.
+    pub strip_front: f64,
+    /// Strip length L_p, m.
+    pub strip_length: f64,
+    /// Equation vector relative to the dead-load state.
+    pub displacement: Arc<Vec<f64>>,
+    /// Axial force of every beam element in the total state, N.
+    pub beam_axial: Arc<Vec<f64>>,
+    /// Axial force of every cable element in the total state, N.
+    pub cable_axial: Arc<Vec<f64>>,
+    /// The run's history.
+    pub history: Arc<History>,
+    /// The quasi-static reference of the same passage, over the same times.
+    pub reference: Arc<History>,
+    /// The running DAF of each hanger's force increment.
+    pub hanger_daf: Arc<Vec<f64>>,
+    /// The DAF-versus-ϑ points of finished runs.
+    pub daf_curve: Arc<Vec<DafPoint>>,
+    /// A sweep in progress.
+    pub sweep: Option<SweepProgress>,
+    /// Solver steps per wall-clock second, measured over the last publication interval.
+    pub steps_per_second: f64,
+    /// Playback rate, simulated s per wall s.
+    pub playback_rate: f64,
+}
+
+impl Snapshot {
+    fn empty() -> Self {
+        Self {
+            serial: 0,
+            bridge_generation: 0,
+            bridge: None,
+            modes: Arc::new(Vec::new()),
+            settings: RunSettings::default(),
+            speed_mps: 0.0,
+            speed_scale: 0.0,
+            status: RunStatus::Building,
+            engine: ENGINE,
+            time: 0.0,
+            end_time: 0.0,
+            dt: 0.0,
+            strip_front: 0.0,
+            strip_length: 0.0,
+            displacement: Arc::new(Vec::new()),
+            beam_axial: Arc::new(Vec::new()),
+            cable_axial: Arc::new(Vec::new()),
+            history: Arc::new(History::default()),
+            reference: Arc::new(History::default()),
+            hanger_daf: Arc::new(Vec::new()),
+            daf_curve: Arc::new(Vec::new()),
+            sweep: None,
+            steps_per_second: 0.0,
+            playback_rate: DEFAULT_PLAYBACK_RATE,
+        }
+    }
+}
+
+const ENGINE: &str = "quasi-static passage (the transient solver is not merged yet)";
+
+/// The handle the UI keeps: a command sender and the latest snapshot.
+pub struct SolverHandle {
+    commands: Sender<Command>,
+    latest: Arc<Mutex<Arc<Snapshot>>>,
+    thread: Option<JoinHandle<()>>,
+    sent: Vec<Command>,
+}
+
+impl std::fmt::Debug for SolverHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SolverHandle").finish_non_exhaustive()
+    }
+}
+
+impl SolverHandle {
+    /// Starts the named solver thread on `scenario`; `wake` is called after every
+    /// publication. `autoplay` starts the passage at once.
+    pub fn spawn(
+        scenario: Scenario,
+        settings: RunSettings,
+        autoplay: bool,
+        wake: Box<dyn Fn() + Send>,
+    ) -> std::io::Result<Self> {
+        let (tx, rx) = mpsc::channel();
+        let latest = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
+        let shared = Arc::clone(&latest);
+        let thread = std::thread::Builder::new()
+            .name("tiedarch-solver".into())
+            .spawn(move || {
+                let mut worker = Worker::new(shared, wake, settings);
+                worker.load(scenario);
+                if autoplay {
+                    worker.playing = worker.run.is_some();
+                }
+                worker.publish(true);
+                worker.serve(rx);
+            })?;
+        Ok(Self {
+            commands: tx,
+            latest,
+            thread: Some(thread),
+            sent: Vec::new(),
+        })
+    }
+
+    /// Sends a command (never blocks). Returns false if the thread has stopped.
+    pub fn send(&mut self, command: Command) -> bool {
+        self.sent.push(command.clone());
+        self.commands.send(command).is_ok()
+    }
+
+    /// Every command sent so far (for tests and the debug readout).
+    pub fn sent(&self) -> &[Command] {
+        &self.sent
+    }
+
+    /// The latest snapshot (a cheap clone of an `Arc`).
+    pub fn latest(&self) -> Arc<Snapshot> {
+        match self.latest.lock() {
+            Ok(s) => Arc::clone(&s),
+            Err(poisoned) => Arc::clone(&poisoned.into_inner()),
+        }
+    }
+
+    /// Waits until a snapshot satisfies `done` or `timeout` passes (tests and the headless
+    /// snapshot only; the UI never calls it).
+    pub fn wait_for(&self, timeout: Duration, done: impl Fn(&Snapshot) -> bool) -> Arc<Snapshot> {
+        let start = Instant::now();
+        loop {
+            let s = self.latest();
+            if done(&s) || start.elapsed() > timeout {
+                return s;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+}
+
+impl Drop for SolverHandle {
+    fn drop(&mut self) {
+        let _ = self.commands.send(Command::Shutdown);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// A passage of the strip over the bridge, advanced one step at a time.
+struct Passage {
+    bridge: Arc<PrestressedBridge>,
+    speed: f64,
+    p: f64,
+    strip_length: f64,
+    eccentricity: f64,
+    dt: f64,
+    end_time: f64,
+    time: f64,
+    q: Vec<f64>,
+    history: History,
+    crown: Vec<usize>,
+    hanger_dn_max: Vec<f64>,
+}
+
+impl Passage {
+    fn new(bridge: Arc<PrestressedBridge>, settings: &RunSettings) -> Self {
+        let s = &bridge.scenario;
+        let span = bridge.model.span;
+        let scale = bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
+        let speed = (settings.theta * scale).max(1e-3);
+        let p = bridge
+            .properties
+            .as_ref()
+            .map_or(s.load.p, |pr| pr.live_load);
+        let strip_length = s.load.lp_ratio * span;
+        let travel = span + strip_length;
+        let dt = s.run.dt.unwrap_or(travel / speed / 600.0);
+        let crown = bridge.model.crown_nodes();
+        let n = bridge.model.n_equations;
+        let hangers = bridge.model.hangers.len();
+        let mut passage = Self {
+            speed,
+            p,
+            strip_length,
+            eccentricity: s.load.eccentricity,
+            dt,
+            end_time: travel / speed,
+            time: 0.0,
+            q: vec![0.0; n],
+            history: History::default(),
+            crown,
+            hanger_dn_max: vec![0.0; hangers],
+            bridge,
+        };
+        passage.record();
+        passage
+    }
+
+    fn front(&self) -> f64 {
+        self.speed * self.time
+    }
+
+    fn record(&mut self) {
+        let m = &self.bridge.model;
+        let h = &mut self.history;
+        h.t.push(self.time);
+        h.front.push(self.speed * self.time);
+        h.girder_u3_050.push(m.girder_u3_at(&self.q, 0.5 * m.span));
+        h.girder_u3_075.push(m.girder_u3_at(&self.q, 0.75 * m.span));
+        let crown = if self.crown.is_empty() {
+            0.0
+        } else {
+            self.crown
+                .iter()
+                .map(|&c| m.node_displacement(&self.q, c)[2])
+                .sum::<f64>()
+                / self.crown.len() as f64
+        };
+        h.crown_u3.push(crown);
+        for (series, acc) in [
+            (&h.girder_u3_050, &mut h.girder_acc_050),
+            (&h.girder_u3_075, &mut h.girder_acc_075),
+        ] {
+            let k = series.len();
+            acc.push(if k >= 3 {
+                (series[k - 1] - 2.0 * series[k - 2] + series[k - 3]) / (self.dt * self.dt)
+            } else {
+                0.0
+            });
+        }
+    }
+
+    /// One step: the strip's load at the new time solved on the dead-load tangent.
+    fn step(&mut self) -> Result<bool, SolverError> {
+        if self.time >= self.end_time - 1e-12 {
+            return Ok(false);
+        }
+        self.time = (self.time + self.dt).min(self.end_time);
+        let front = self.front();
+        let model = &self.bridge.model;
+        let loads = static_live::strip_element_loads(
+            model,
+            self.p,
+            front - self.strip_length,
+            front,
+            self.eccentricity,
+        );
+        let mut rhs = static_live::assemble_element_loads(model, &loads);
+        self.bridge
+            .dead
+            .solution
+            .factorization
+            .solve_in_place(&mut rhs);
+        if let Some(bad) = rhs.iter().position(|v| !v.is_finite()) {
+            return Err(SolverError::NonFinite {
+                what: format!("quasi-static step at t = {:.3} s", self.time),
+                detail: format!("equation {bad}"),
+            });
+        }
+        self.q = rhs;
+        self.record();
+        Ok(true)
+    }
+
+    fn finished(&self) -> bool {
+        self.time >= self.end_time - 1e-12
+    }
+
+    /// Axial forces in the total state, and the hangers' running DAFs.
+    fn forces(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let b = &self.bridge;
+        let total: Vec<f64> = b
+            .dead
+            .solution
+            .q
+            .iter()
+            .zip(&self.q)
+            .map(|(d, q)| d + q)
+            .collect();
+        let state = b.assembler.state(&b.model, &total, &b.dead.prestress);
+        for (hanger, dn) in self.hanger_dn_max.iter_mut().enumerate() {
+            if let Some(&e) = b.model.hangers[hanger].elements.first() {
+                let d = (state.cable_axial[e] - b.dead.hanger_forces[hanger]).abs();
+                if d.is_finite() {
+                    *dn = dn.max(d);
+                }
+            }
+        }
+        // With the quasi-static passage the dynamic and the reference maxima coincide.
+        let daf = self.hanger_dn_max.iter().map(|_| 1.0).collect();
+        (state.beam_axial, state.cable_axial, daf)
+    }
+}
+
+/// The state the solver thread owns.
+struct Worker {
+    shared: Arc<Mutex<Arc<Snapshot>>>,
+    wake: Box<dyn Fn() + Send>,
+    snapshot: Snapshot,
+    settings: RunSettings,
+    scenario: Option<Scenario>,
+    run: Option<Passage>,
+    playing: bool,
+    pending_steps: usize,
+    rate: f64,
+    steps_since_publish: usize,
+    last_publish: Instant,
+    sweep: Vec<(MassModel, f64)>,
+    sweep_total: usize,
+}
+
+impl Worker {
+    fn new(
+        shared: Arc<Mutex<Arc<Snapshot>>>,
+        wake: Box<dyn Fn() + Send>,
+        settings: RunSettings,
+    ) -> Self {
+        Self {
+            shared,
+            wake,
+            snapshot: Snapshot::empty(),
+            settings,
+            scenario: None,
+            run: None,
+            playing: false,
+            pending_steps: 0,
+            rate: DEFAULT_PLAYBACK_RATE,
+            steps_since_publish: 0,
+            last_publish: Instant::now(),
+            sweep: Vec::new(),
+            sweep_total: 0,
+        }
+    }
+
+    fn load(&mut self, scenario: Scenario) {
+        self.snapshot.status = RunStatus::Building;
+        self.publish(true);
+        let built = PrestressedBridge::new(&scenario).and_then(|b| {
+            let modes = modal::modes(&b, MODE_COUNT)?;
+            Ok::<_, Error>((b, modes))
+        });
+        match built {
+            Ok((bridge, modes)) => {
+                let bridge = Arc::new(bridge);
+                self.snapshot.bridge = Some(Arc::clone(&bridge));
+                self.snapshot.modes = Arc::new(modes);
+                self.snapshot.bridge_generation += 1;
+                self.snapshot.daf_curve = Arc::new(Vec::new());
+                self.scenario = Some(scenario);
+                self.restart();
+            }
+            Err(e) => {
+                self.snapshot.status = RunStatus::Rejected(e.to_string());
+                self.playing = false;
+            }
+        }
+    }
+
+    fn restart(&mut self) {
+        let Some(bridge) = self.snapshot.bridge.clone() else {
+            return;
+        };
+        let mut run = Passage::new(bridge, &self.settings);
+        let (beam_axial, cable_axial, daf) = run.forces();
+        self.snapshot.beam_axial = Arc::new(beam_axial);
+        self.snapshot.cable_axial = Arc::new(cable_axial);
+        self.snapshot.hanger_daf = Arc::new(daf);
+        self.run = Some(run);
+        self.snapshot.status = RunStatus::Paused;
+    }
+
+    fn handle(&mut self, command: Command) -> bool {
+        match command {
+            Command::LoadScenario(s) => self.load(*s),
+            Command::SetParameter { key, value } => {
+                let Some(current) = self.scenario.clone() else {
+                    return true;
+                };
+                let rebuilt = toml::to_string(&current)
+                    .map_err(|e| e.to_string())
+                    .and_then(|text| {
+                        Scenario::from_toml(&current.name, &text, &[format!("{key}={value}")])
+                            .map_err(|e| e.to_string())
+                    });
+                match rebuilt {
+                    Ok(s) => {
+                        let keep = self.playing;
+                        self.load(s);
+                        self.playing = keep && self.run.is_some();
+                    }
+                    Err(e) => self.snapshot.status = RunStatus::Rejected(e),
+                }
+            }
+            Command::SetRun(settings) => {
+                self.settings = settings;
+                self.restart();
+            }
+            Command::Play => {
+                if self.run.as_ref().is_some_and(Passage::finished) {
+                    self.restart();
+                }
+                self.playing = self.run.is_some();
+            }
+            Command::Pause => self.playing = false,
+            Command::Step(n) => {
+                self.playing = false;
+                self.pending_steps += n;
+            }
+            Command::Reset => {
+                self.playing = false;
+                self.pending_steps = 0;
+                self.restart();
+            }
+            Command::SetPlaybackRate(r) => {
+                if r.is_finite() && r > 0.0 {
+                    self.rate = r;
+                }
+            }
+            Command::Sweep { thetas, models } => {
+                self.sweep = models
+                    .iter()
+                    .flat_map(|&m| thetas.iter().map(move |&t| (m, t)))
+                    .collect();
+                self.sweep_total = self.sweep.len();
+                self.sweep.reverse();
+            }
+            Command::Shutdown => return false,
+        }
+        true
+    }
+
+    fn serve(&mut self, rx: Receiver<Command>) {
+        let mut clock = Instant::now();
+        let mut sim_debt = 0.0;
+        loop {
+            let busy = self.playing || self.pending_steps > 0 || !self.sweep.is_empty();
+            let first = if busy {
+                rx.try_recv().map_err(|e| match e {
+                    mpsc::TryRecvError::Empty => RecvTimeoutError::Timeout,
+                    mpsc::TryRecvError::Disconnected => RecvTimeoutError::Disconnected,
+                })
+            } else {
+                rx.recv_timeout(Duration::from_millis(100))
+            };
+            let mut changed = false;
+            match first {
+                Ok(c) => {
+                    if !self.handle(c) {
+                        return;
+                    }
+                    while let Ok(c) = rx.try_recv() {
+                        if !self.handle(c) {
+                            return;
+                        }
+                    }
+                    changed = true;
+                    clock = Instant::now();
+                    sim_debt = 0.0;
+                }
+                Err(RecvTimeoutError::Disconnected) => return,
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            if self.pending_steps > 0 {
+                let n = self.pending_steps;
+                self.pending_steps = 0;
+                self.advance(n);
+                changed = true;
+            } else if self.playing {
+                let now = Instant::now();
+                sim_debt += now.duration_since(clock).as_secs_f64() * self.rate;
+                clock = now;
+                let dt = self.run.as_ref().map_or(1.0, |r| r.dt);
+                // At most 20 ms of stepping before looking at the commands again.
+                let budget = Instant::now();
+                let mut n = 0;
+                while sim_debt >= dt && budget.elapsed() < Duration::from_millis(20) {
+                    self.advance(1);
+                    sim_debt -= dt;
+                    n += 1;
+                    if !self.playing {
+                        break;
+                    }
+                }
+                if n == 0 {
+                    std::thread::sleep(Duration::from_millis(2));
+                } else {
+                    changed = true;
+                }
+                sim_debt = sim_debt.min(10.0 * dt);
+            } else if !self.sweep.is_empty() {
+                self.sweep_one();
+                changed = true;
+            }
+            if changed {
+                self.publish(false);
+            }
+        }
+    }
+
+    fn advance(&mut self, steps: usize) {
+        let Some(run) = self.run.as_mut() else {
+            return;
+        };
+        let mut ended = false;
+        for _ in 0..steps {
+            match run.step() {
+                Ok(true) => self.steps_since_publish += 1,
+                Ok(false) => {
+                    ended = true;
+                    break;
+                }
+                Err(e) => {
+                    self.playing = false;
+                    self.snapshot.status = RunStatus::Diverged {
+                        time: run.time,
+                        cause: e.to_string(),
+                    };
+                    return;
+                }
+            }
+        }
+        if ended || run.finished() {
+            self.playing = false;
+            self.snapshot.status = RunStatus::Finished;
+            self.finish_run();
+        } else {
+            self.snapshot.status = if self.playing {
+                RunStatus::Playing
+            } else {
+                RunStatus::Paused
+            };
+        }
+    }
+
+    /// Adds the finished run's point to the DAF curve.
+    fn finish_run(&mut self) {
+        if let Some(run) = &self.run {
+            let daf = daf_of(&run.history, &run.history);
+            self.push_point(self.settings.model, self.settings.theta, daf);
+        }
+    }
+
+    fn push_point(&mut self, model: MassModel, theta: f64, daf: f64) {
+        if !daf.is_finite() {
+            return;
+        }
+        let mut curve = (*self.snapshot.daf_curve).clone();
+        curve.retain(|p| !(p.model == model && (p.theta - theta).abs() < 1e-9));
+        curve.push(DafPoint { model, theta, daf });
+        curve.sort_by(|a, b| a.theta.total_cmp(&b.theta));
+        self.snapshot.daf_curve = Arc::new(curve);
+    }
+
+    /// One whole passage of the sweep.
+    fn sweep_one(&mut self) {
+        let Some((model, theta)) = self.sweep.pop() else {
+            return;
+        };
+        let Some(bridge) = self.snapshot.bridge.clone() else {
+            return;
+        };
+        let settings = RunSettings {
+            model,
+            terms: model.terms(),
+            theta,
+        };
+        let mut run = Passage::new(bridge, &settings);
+        loop {
+            match run.step() {
+                Ok(true) => self.steps_since_publish += 1,
+                Ok(false) => break,
+                Err(_) => return,
+            }
+        }
+        let daf = daf_of(&run.history, &run.history);
+        self.push_point(model, theta, daf);
+    }
+
+    fn publish(&mut self, force: bool) {
+        let now = Instant::now();
+        let since = now.duration_since(self.last_publish).as_secs_f64();
+        if !force && since < 1.0 / 60.0 && self.playing {
+            return;
+        }
+        if since > 0.0 {
+            let rate = self.steps_since_publish as f64 / since;
+            self.snapshot.steps_per_second = if since < 2.0 { rate } else { 0.0 };
+        }
+        self.steps_since_publish = 0;
+        self.last_publish = now;
+        let s = &mut self.snapshot;
+        s.settings = self.settings;
+        s.playback_rate = self.rate;
+        s.sweep = (!self.sweep.is_empty()).then_some(SweepProgress {
+            done: self.sweep_total - self.sweep.len(),
+            total: self.sweep_total,
+        });
+        if let Some(run) = self.run.as_mut() {
+            let (beam_axial, cable_axial, daf) = run.forces();
+            let s = &mut self.snapshot;
+            s.beam_axial = Arc::new(beam_axial);
+            s.cable_axial = Arc::new(cable_axial);
+            s.hanger_daf = Arc::new(daf);
+            s.speed_mps = run.speed;
+            s.speed_scale = run
+                .bridge
+                .properties
+                .as_ref()
+                .map_or(1.0, |p| p.speed_scale);
+            s.time = run.time;
+            s.end_time = run.end_time;
+            s.dt = run.dt;
+            s.strip_front = run.front();
+            s.strip_length = run.strip_length;
+            s.displacement = Arc::new(run.q.clone());
+            s.history = Arc::new(run.history.clone());
+            s.reference = Arc::clone(&s.history);
+        }
+        let s = &mut self.snapshot;
+        s.serial += 1;
+        let published = Arc::new(s.clone());
+        match self.shared.lock() {
+            Ok(mut slot) => *slot = published,
+            Err(poisoned) => *poisoned.into_inner() = published,
+        }
+        (self.wake)();
+    }
+}
+
+/// The DAF of the girder's midspan deflection: max |U3| of a run over max |U3| of its
+/// quasi-static reference.
+pub fn daf_of(run: &History, reference: &History) -> f64 {
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let r = peak(&reference.girder_u3_050);
+    if r > 0.0 {
+        peak(&run.girder_u3_050) / r
+    } else {
+        f64::NAN
+    }
+}
+
+/// Where a headless run stops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Until {
+    /// At this time, s.
+    Time(f64),
+    /// When the strip's front reaches this X1, m.
+    Front(f64),
+}
+
+/// Runs a passage on the calling thread (no solver thread, no UI) up to `until` and
+/// returns the snapshot there; for `tiedarch snapshot` and tests. Deterministic: the
+/// number of steps follows from the time step alone.
+pub fn run_headless(
+    scenario: Scenario,
+    settings: RunSettings,
+    until: Until,
+) -> Result<Snapshot, String> {
+    let shared = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
+    let mut worker = Worker::new(shared, Box::new(|| {}), settings);
+    worker.load(scenario);
+    if let RunStatus::Rejected(why) = &worker.snapshot.status {
+        return Err(why.clone());
+    }
+    let (dt, speed) = worker.run.as_ref().map_or((1.0, 1.0), |r| (r.dt, r.speed));
+    let time = match until {
+        Until::Time(t) => t,
+        Until::Front(x) => x / speed,
+    };
+    if !time.is_finite() || time < 0.0 {
+        return Err(format!(
+            "the stop time {time} s must be a finite number ≥ 0"
+        ));
+    }
+    let steps = (time / dt - 1e-9).ceil().max(0.0) as usize;
+    worker.advance(steps);
+    worker.publish(true);
+    Ok(worker.snapshot.clone())
+}

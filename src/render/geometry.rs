@@ -1,0 +1,367 @@
+//! Vertices from the model and a displacement vector: every beam element is sampled at
+//! points inside it and deformed with its own shape functions (linear axial, Hermite cubic
+//! bending, [`crate::elements::shape::BeamShape`]), not with a chord between its nodes;
+//! cable elements are two-node bars, so their chord is exact.
+//!
+//! The fixed part (sample positions, shape rows, dead-state values) is built once per
+//! bridge in [`MemberField::new`]; a displacement vector then gives the samples'
+//! displacements and member values in [`MemberField::evaluate`].
+
+use crate::elements::beam;
+use crate::elements::shape::BeamShape;
+use crate::model::{Member, Model};
+use nalgebra::Vector3;
+
+/// Sub-segments drawn inside every beam element.
+pub const SAMPLES_PER_BEAM: usize = 4;
+
+/// One vertex of a ribbon segment (see `shaders/members.wgsl`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct RibbonVertex {
+    /// Segment start, m.
+    pub a: [f32; 3],
+    /// Segment end, m.
+    pub b: [f32; 3],
+    /// Colour, sRGB-encoded RGBA in 0..1.
+    pub color: [f32; 4],
+    /// (0 at a / 1 at b, side −1/+1, width in pixels).
+    pub extra: [f32; 3],
+}
+
+/// Which kind of member a segment belongs to (for widths and colour rules).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SegmentKind {
+    /// Girder.
+    Girder,
+    /// Arch rib.
+    Rib,
+    /// Bracing strut.
+    Strut,
+    /// Hanger (cable).
+    Hanger,
+}
+
+impl SegmentKind {
+    fn of(member: Member) -> Self {
+        match member {
+            Member::Girder => Self::Girder,
+            Member::Rib(_) => Self::Rib,
+            Member::Strut => Self::Strut,
+            Member::Hanger(_) => Self::Hanger,
+        }
+    }
+
+    /// Ribbon width in pixels.
+    pub fn width(self) -> f32 {
+        match self {
+            Self::Girder => 4.0,
+            Self::Rib => 3.5,
+            Self::Strut => 1.5,
+            Self::Hanger => 1.5,
+        }
+    }
+}
+
+/// A segment between two samples.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment {
+    /// First sample.
+    pub from: usize,
+    /// Second sample.
+    pub to: usize,
+    /// Member kind.
+    pub kind: SegmentKind,
+}
+
+#[derive(Debug, Clone)]
+enum SampleSource {
+    /// A point inside beam element `element` at ξ.
+    Beam {
+        element: usize,
+        shape: Box<BeamShape>,
+    },
+    /// End `end` of cable element `element`.
+    Cable { element: usize, end: usize },
+}
+
+#[derive(Debug, Clone)]
+struct Sample {
+    base: Vector3<f64>,
+    source: SampleSource,
+}
+
+/// The member quantity that colours the bridge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Axial force N of every member (tension positive), kN.
+    AxialForce,
+    /// Vertical bending moment M2 of the beams (EI w''), kN m.
+    BendingMoment,
+    /// Axial force of the hangers only, kN.
+    HangerForce,
+    /// The running dynamic amplification of the hanger forces, −.
+    Daf,
+}
+
+impl Quantity {
+    /// Every quantity, in the order of the selector.
+    pub const ALL: [Self; 4] = [
+        Self::AxialForce,
+        Self::BendingMoment,
+        Self::HangerForce,
+        Self::Daf,
+    ];
+
+    /// Label with its unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::AxialForce => "axial force N [kN]",
+            Self::BendingMoment => "bending moment M2 [kN m]",
+            Self::HangerForce => "hanger force N [kN]",
+            Self::Daf => "DAF so far (hangers) [-]",
+        }
+    }
+}
+
+/// Displacements and values of every sample at one state.
+#[derive(Debug, Clone, Default)]
+pub struct FieldState {
+    /// Displacement of every sample relative to the dead state, m.
+    pub displacement: Vec<[f64; 3]>,
+    /// Axial force at every sample (total state), N.
+    pub axial: Vec<f64>,
+    /// Bending moment M2 at every sample (beams; total state), N m.
+    pub moment: Vec<f64>,
+}
+
+/// The sampled members of a model.
+#[derive(Debug, Clone)]
+pub struct MemberField {
+    samples: Vec<Sample>,
+    /// Segments between samples.
+    pub segments: Vec<Segment>,
+    /// The local displacements of every beam element in the dead state.
+    dead_local: Vec<beam::Vec12>,
+    /// Hanger index of every sample (cables only).
+    hanger_of: Vec<Option<usize>>,
+    /// Along-span X1 range, m.
+    pub span: f64,
+    /// Highest X3 of the model, m.
+    pub height: f64,
+}
+
+impl MemberField {
+    /// Samples the model's members; `q_dead` is the dead-load state's equation vector.
+    pub fn new(model: &Model, q_dead: &[f64]) -> Self {
+        let mut samples = Vec::new();
+        let mut segments = Vec::new();
+        let mut hanger_of = Vec::new();
+        for (e, el) in model.beams.iter().enumerate() {
+            let (a, b) = (
+                model.nodes[el.nodes[0]].position,
+                model.nodes[el.nodes[1]].position,
+            );
+            let first = samples.len();
+            for k in 0..=SAMPLES_PER_BEAM {
+                let xi = k as f64 / SAMPLES_PER_BEAM as f64;
+                samples.push(Sample {
+                    base: a + (b - a) * xi,
+                    source: SampleSource::Beam {
+                        element: e,
+                        shape: Box::new(BeamShape::at(xi, el.length)),
+                    },
+                });
+                hanger_of.push(None);
+            }
+            let kind = SegmentKind::of(el.member);
+            segments.extend((0..SAMPLES_PER_BEAM).map(|k| Segment {
+                from: first + k,
+                to: first + k + 1,
+                kind,
+            }));
+        }
+        for (e, el) in model.cables.iter().enumerate() {
+            let first = samples.len();
+            for end in 0..2 {
+                samples.push(Sample {
+                    base: model.nodes[el.nodes[end]].position,
+                    source: SampleSource::Cable { element: e, end },
+                });
+                hanger_of.push(Some(el.hanger));
+            }
+            segments.push(Segment {
+                from: first,
+                to: first + 1,
+                kind: SegmentKind::Hanger,
+            });
+        }
+        let dead_local = (0..model.beams.len())
+            .map(|e| model.beam_local_displacements(e, q_dead))
+            .collect();
+        let height = model.nodes.iter().map(|n| n.position.z).fold(0.0, f64::max);
+        Self {
+            samples,
+            segments,
+            dead_local,
+            hanger_of,
+            span: model.span,
+            height,
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Undeformed position of a sample, m.
+    pub fn base(&self, sample: usize) -> [f64; 3] {
+        let p = self.samples[sample].base;
+        [p.x, p.y, p.z]
+    }
+
+    /// The hanger a sample belongs to, if any.
+    pub fn hanger_of(&self, sample: usize) -> Option<usize> {
+        self.hanger_of[sample]
+    }
+
+    /// Sample displacements for the equation vector `q` (relative to the dead state) and,
+    /// where `forces` is given (axial force of every beam and cable element in the total
+    /// state), the member values.
+    pub fn evaluate(
+        &self,
+        model: &Model,
+        q: &[f64],
+        forces: Option<(&[f64], &[f64])>,
+    ) -> FieldState {
+        let n = self.samples.len();
+        let mut out = FieldState {
+            displacement: Vec::with_capacity(n),
+            axial: Vec::with_capacity(n),
+            moment: Vec::with_capacity(n),
+        };
+        let mut local_cache: Option<(usize, beam::Vec12)> = None;
+        let mut cable_cache: Option<(usize, crate::elements::cable::Vec6)> = None;
+        for s in &self.samples {
+            match &s.source {
+                SampleSource::Beam { element, shape } => {
+                    let local = match local_cache {
+                        Some((e, l)) if e == *element => l,
+                        _ => {
+                            let l = model.beam_local_displacements(*element, q);
+                            local_cache = Some((*element, l));
+                            l
+                        }
+                    };
+                    let el = &model.beams[*element];
+                    let d_local = Vector3::new(
+                        shape.u.dot(&local),
+                        shape.v.dot(&local),
+                        shape.w.dot(&local),
+                    );
+                    // Rows of `rotation` are the local axes in global coordinates.
+                    let d = el.rotation.transpose() * d_local;
+                    out.displacement.push([d.x, d.y, d.z]);
+                    let total = local + self.dead_local[*element];
+                    out.moment
+                        .push(el.section.e * el.section.i_y * shape.w_xx.dot(&total));
+                    out.axial
+                        .push(forces.map_or(0.0, |(beams, _)| beams[*element]));
+                }
+                SampleSource::Cable { element, end } => {
+                    let u = match cable_cache {
+                        Some((e, u)) if e == *element => u,
+                        _ => {
+                            let u = model.cable_displacements(*element, q);
+                            cable_cache = Some((*element, u));
+                            u
+                        }
+                    };
+                    let k = 3 * end;
+                    out.displacement.push([u[k], u[k + 1], u[k + 2]]);
+                    out.moment.push(0.0);
+                    out.axial
+                        .push(forces.map_or(0.0, |(_, cables)| cables[*element]));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A diverging colour map for signed values (blue negative, light grey zero, red positive),
+/// or a sequential one for `t` in 0..1; sRGB-encoded.
+pub fn diverging(t: f64) -> [f32; 3] {
+    // t in -1..1.
+    let t = if t.is_finite() {
+        t.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    } as f32;
+    let mid = [0.86, 0.86, 0.86];
+    let neg = [0.13, 0.40, 0.85];
+    let pos = [0.85, 0.15, 0.12];
+    let (end, s) = if t < 0.0 { (neg, -t) } else { (pos, t) };
+    [
+        mid[0] + (end[0] - mid[0]) * s,
+        mid[1] + (end[1] - mid[1]) * s,
+        mid[2] + (end[2] - mid[2]) * s,
+    ]
+}
+
+/// A sequential colour map for `t` in 0..1 (dark blue, teal, yellow), sRGB-encoded.
+pub fn sequential(t: f64) -> [f32; 3] {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } as f32;
+    let stops = [[0.18, 0.20, 0.55], [0.10, 0.62, 0.60], [0.98, 0.85, 0.15]];
+    let x = t * 2.0;
+    let (a, b, s) = if x < 1.0 {
+        (stops[0], stops[1], x)
+    } else {
+        (stops[1], stops[2], x - 1.0)
+    };
+    [
+        a[0] + (b[0] - a[0]) * s,
+        a[1] + (b[1] - a[1]) * s,
+        a[2] + (b[2] - a[2]) * s,
+    ]
+}
+
+/// Appends the six vertices of one ribbon segment; segments with a non-finite end are
+/// skipped, so no NaN ever reaches the GPU.
+pub fn push_segment(
+    out: &mut Vec<RibbonVertex>,
+    a: [f32; 3],
+    b: [f32; 3],
+    color_a: [f32; 4],
+    color_b: [f32; 4],
+    width: f32,
+) {
+    if !a.iter().chain(&b).all(|v| v.is_finite()) {
+        return;
+    }
+    for (t, side) in [
+        (0.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+        (0.0, -1.0),
+        (1.0, 1.0),
+        (0.0, 1.0),
+    ] {
+        out.push(RibbonVertex {
+            a,
+            b,
+            color: if t == 0.0 { color_a } else { color_b },
+            extra: [t, side, width],
+        });
+    }
+}

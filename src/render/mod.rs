@@ -1,0 +1,9 @@
+//! The 3D renderer: camera (glam), vertices from the model and a displacement vector, and
+//! the wgpu pipeline shared by the window and the offscreen snapshot. It reads immutable
+//! solver snapshots and never changes them.
+
+pub mod camera;
+pub mod geometry;
+pub mod offscreen;
+pub mod pipeline;
+pub mod scene;
