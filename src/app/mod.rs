@@ -129,10 +129,16 @@ pub struct FrameStats {
     pub mean_ms: f32,
     /// Frames drawn.
     pub frames: u64,
+    /// Wall time between the last frames (egui's frame interval), ms.
+    pub recent_interval_ms: Vec<f32>,
+    /// Largest of `recent_interval_ms`.
+    pub max_interval_ms: f32,
+    /// Mean of `recent_interval_ms`.
+    pub mean_interval_ms: f32,
 }
 
 impl FrameStats {
-    fn push(&mut self, ms: f32) {
+    fn push(&mut self, ms: f32, interval_ms: f32) {
         if self.recent_ms.len() >= 120 {
             self.recent_ms.remove(0);
         }
@@ -140,6 +146,15 @@ impl FrameStats {
         self.frames += 1;
         self.max_ms = self.recent_ms.iter().copied().fold(0.0, f32::max);
         self.mean_ms = self.recent_ms.iter().sum::<f32>() / self.recent_ms.len() as f32;
+        if interval_ms.is_finite() && interval_ms > 0.0 {
+            if self.recent_interval_ms.len() >= 120 {
+                self.recent_interval_ms.remove(0);
+            }
+            self.recent_interval_ms.push(interval_ms);
+            let v = &self.recent_interval_ms;
+            self.max_interval_ms = v.iter().copied().fold(0.0, f32::max);
+            self.mean_interval_ms = v.iter().sum::<f32>() / v.len() as f32;
+        }
     }
 }
 
@@ -184,6 +199,18 @@ impl TiedArchApp {
             Box::new(move || ctx.request_repaint()),
         )?;
         let b = &options.scenario.bridge;
+        let mut solver = solver;
+        if std::env::var_os("TIEDARCH_SWEEP_ON_START").is_some() {
+            // Measurement hook (docs/visualiser.md): a background sweep from the first frame.
+            solver.send(solver::Command::Sweep {
+                thetas: (1..=30).map(|k| 0.1 * f64::from(k)).collect(),
+                models: vec![
+                    model_choice::MassModel::Mfm,
+                    model_choice::MassModel::Sa,
+                    model_choice::MassModel::Nsa,
+                ],
+            });
+        }
         Ok(Self {
             solver,
             view: ViewState {
@@ -380,13 +407,16 @@ impl eframe::App for TiedArchApp {
                 .request_repaint_after(std::time::Duration::from_millis(100));
         }
         let ms = started.elapsed().as_secs_f32() * 1e3;
-        self.stats.push(ms);
+        let interval = ui.input(|i| i.unstable_dt) * 1e3;
+        self.stats.push(ms, interval);
         if self.frame_log && self.last_frame_log.elapsed().as_secs_f32() > 1.0 {
             self.last_frame_log = Instant::now();
             eprintln!(
-                "frame: mean {:.2} ms, max {:.2} ms over {} frames; solver {:.0} steps/s; sweep {:?}",
+                "frame: ui {:.2} ms mean, {:.2} ms max; interval {:.1} ms mean, {:.1} ms max; over {} frames; solver {:.0} steps/s; sweep {:?}",
                 self.stats.mean_ms,
                 self.stats.max_ms,
+                self.stats.mean_interval_ms,
+                self.stats.max_interval_ms,
                 self.stats.recent_ms.len(),
                 snap.steps_per_second,
                 snap.sweep

@@ -122,8 +122,8 @@ pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
         ));
         ui.separator();
         ui.label(format!(
-            "frame {:.1} ms (max {:.1}), solver {:.0} steps/s",
-            app.stats.mean_ms, app.stats.max_ms, snap.steps_per_second
+            "ui {:.1} ms (max {:.1}), frame interval {:.0} ms, solver {:.0} steps/s",
+            app.stats.mean_ms, app.stats.max_ms, app.stats.mean_interval_ms, snap.steps_per_second
         ));
         if let Some(s) = snap.sweep {
             ui.separator();

@@ -365,3 +365,45 @@ pub fn push_segment(
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyses::modal;
+    use crate::analyses::prestressed::PrestressedBridge;
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn samples_follow_the_hermite_shape_not_the_chord() {
+        let scenario = Scenario::load("beam", &[]).expect("beam scenario");
+        let bridge = PrestressedBridge::new(&scenario).expect("bridge");
+        let model = &bridge.model;
+        let mode = &modal::modes(&bridge, 1).expect("modes")[0];
+        let field = MemberField::new(model, &bridge.dead.solution.q);
+        let state = field.evaluate(model, &mode.shape, None);
+        let first = model.girder_elements[0];
+        // Samples of the first element: 0..=SAMPLES_PER_BEAM.
+        let base = first * (SAMPLES_PER_BEAM + 1);
+        let mid = base + SAMPLES_PER_BEAM / 2;
+        let x_mid = field.base(mid)[0];
+        let hermite = model.girder_u3_at(&mode.shape, x_mid);
+        assert!((state.displacement[mid][2] - hermite).abs() <= 1e-9 * hermite.abs().max(1.0));
+        let chord =
+            0.5 * (state.displacement[base][2] + state.displacement[base + SAMPLES_PER_BEAM][2]);
+        assert!(
+            (state.displacement[mid][2] - chord).abs() > 1e-6 * hermite.abs(),
+            "the first element's midpoint lies on its chord"
+        );
+    }
+
+    #[test]
+    fn non_finite_segments_are_dropped() {
+        let mut out = Vec::new();
+        let c = [1.0; 4];
+        push_segment(&mut out, [0.0; 3], [f32::NAN, 0.0, 0.0], c, c, 1.0);
+        assert!(out.is_empty());
+        push_segment(&mut out, [0.0; 3], [1.0, 0.0, 0.0], c, c, 1.0);
+        assert_eq!(out.len(), 6);
+        assert_eq!(diverging(f64::NAN), diverging(0.0));
+    }
+}

@@ -1,0 +1,174 @@
+//! egui_kittest tests of the main window: snapshots at fixed, deterministic states (the
+//! solver is stepped a fixed number of steps and waited for before a frame is drawn), and
+//! interaction tests that click widgets and check the solver got the command.
+//! Run with `cargo test --features ui-tests`; re-record with `UPDATE_SNAPSHOTS=1`.
+
+use eframe::egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use std::time::Duration;
+use tiedarch::app::model_choice::MassModel;
+use tiedarch::app::solver::{Command, RunSettings, RunStatus};
+use tiedarch::app::{AppOptions, PlotTab, TiedArchApp};
+use tiedarch::scenario::Scenario;
+
+const WAIT: Duration = Duration::from_secs(120);
+
+fn harness() -> Harness<'static, TiedArchApp> {
+    let options = AppOptions {
+        scenario: Scenario::load("paper-300", &[]).expect("paper-300"),
+        settings: RunSettings::default(),
+        autoplay: false,
+        deterministic: true,
+    };
+    let mut h = Harness::builder()
+        .with_size((1280.0, 720.0))
+        .wgpu()
+        .build_eframe(move |cc| TiedArchApp::new(cc, options).expect("solver thread"));
+    h.state().solver.wait_for(WAIT, |s| {
+        s.bridge.is_some() && s.status == RunStatus::Paused
+    });
+    h.run_steps(3);
+    assert!(
+        h.state().has_gpu(),
+        "the kittest harness has no wgpu renderer"
+    );
+    h
+}
+
+/// Steps the solver to the time step nearest `t` and waits for it.
+fn step_to(h: &mut Harness<'static, TiedArchApp>, t: f64) {
+    let dt = h.state().solver.latest().dt;
+    let steps = (t / dt).round() as usize;
+    h.state_mut().solver.send(Command::Step(steps));
+    h.state().solver.wait_for(WAIT, |s| {
+        s.history.t.len() > steps && s.status != RunStatus::Playing
+    });
+    h.run_steps(3);
+}
+
+#[test]
+fn start() {
+    let mut h = harness();
+    h.snapshot("start");
+}
+
+#[test]
+fn mid_passage_nsa_1_52() {
+    let mut h = harness();
+    let snap = h.state().solver.latest();
+    assert_eq!(snap.settings.model, MassModel::Nsa);
+    assert!((snap.settings.theta - 1.52).abs() < 1e-12);
+    let half = 0.5 * 300.0 / snap.speed_mps;
+    step_to(&mut h, half);
+    let front = h.state().solver.latest().strip_front;
+    assert!((front - 150.0).abs() < 2.0, "front {front}");
+    h.snapshot("mid_passage_nsa_1_52");
+}
+
+#[test]
+fn daf_curve_after_a_finished_run() {
+    let mut h = harness();
+    let end = h.state().solver.latest().end_time;
+    step_to(&mut h, end + 1.0);
+    assert_eq!(h.state().solver.latest().status, RunStatus::Finished);
+    assert!(!h.state().solver.latest().daf_curve.is_empty());
+    h.state_mut().view.tab = PlotTab::DafCurve;
+    h.run_steps(3);
+    h.snapshot("daf_curve");
+}
+
+#[test]
+fn spectrum() {
+    let mut h = harness();
+    let end = h.state().solver.latest().end_time;
+    step_to(&mut h, end);
+    h.state_mut().view.tab = PlotTab::Spectrum;
+    h.run_steps(3);
+    h.snapshot("spectrum");
+}
+
+#[test]
+fn mode_viewer() {
+    let mut h = harness();
+    h.state_mut().view.tab = PlotTab::Modes;
+    h.state_mut().view.animate_mode = false;
+    h.state_mut().view.mode = 0;
+    h.run_steps(3);
+    assert!(h.state().solver.latest().modes.len() >= 6);
+    h.snapshot("mode_viewer");
+}
+
+#[test]
+fn switching_the_mass_model_sends_the_command() {
+    let mut h = harness();
+    h.get_by_label("SA").click();
+    h.run_steps(2);
+    assert!(
+        h.state().solver.sent().iter().any(|c| matches!(
+            c,
+            Command::SetRun(s) if s.model == MassModel::Sa && s.terms == MassModel::Sa.terms()
+        )),
+        "sent: {:?}",
+        h.state().solver.sent()
+    );
+    let snap = h
+        .state()
+        .solver
+        .wait_for(WAIT, |s| s.settings.model == MassModel::Sa);
+    assert_eq!(snap.settings.model, MassModel::Sa);
+}
+
+#[test]
+fn turning_coriolis_off_sends_the_terms() {
+    let mut h = harness();
+    h.get_by_label("Coriolis").click();
+    h.run_steps(2);
+    assert!(h.state().solver.sent().iter().any(|c| matches!(
+        c,
+        Command::SetRun(s) if !s.terms.coriolis && s.terms.centripetal
+    )));
+}
+
+#[test]
+fn play_advances_the_run_and_the_plot_changes() {
+    let mut h = harness();
+    let before = h.state().solver.latest().history.t.len();
+    h.get_by_label("Play").click();
+    h.run_steps(2);
+    assert!(h.state().solver.sent().contains(&Command::Play));
+    let snap = h
+        .state()
+        .solver
+        .wait_for(WAIT, |s| s.history.t.len() > before + 5);
+    assert!(snap.history.t.len() > before + 5, "the run did not advance");
+    assert!(snap.history.girder_u3_050.iter().any(|u| *u != 0.0));
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(h.state().solver.sent().contains(&Command::Pause));
+}
+
+#[test]
+fn a_rejected_parameter_is_blocked_with_its_reason() {
+    const LABEL: &str = "εF = I2^A / I2^G";
+    let mut h = harness();
+    h.state_mut().panel.text[0].clear();
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::TextInput, LABEL).focus();
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::TextInput, LABEL)
+        .type_text("7");
+    h.run_steps(2);
+    let error = h.state().panel.error[0].clone();
+    assert!(
+        error.as_deref().is_some_and(|e| e.contains("bridge.eps_f")),
+        "{error:?}"
+    );
+    assert!(
+        !h.state()
+            .solver
+            .sent()
+            .iter()
+            .any(|c| matches!(c, Command::SetParameter { .. }))
+    );
+}
