@@ -47,10 +47,25 @@ fn slots(template: &SparseMatrix, s: &Scatter) -> Vec<usize> {
     out
 }
 
-/// Adds `mapᵀ k map` into the values at `slots` (column-major over the scatter's equations).
-fn scatter_add(values: &mut [f64], slots: &[usize], s: &Scatter, k: &DMatrix<f64>) {
-    let reduced = s.map.transpose() * k * &s.map;
+/// Adds `mapᵀ k map` into the values at `slots` (column-major over the scatter's
+/// equations); `k` is the element matrix, column-major. Where every element dof maps to at
+/// most one equation with coefficient 1 (no rigid arm), the entries are added directly.
+fn scatter_add(values: &mut [f64], slots: &[usize], s: &Scatter, k: &[f64]) {
     let n = s.equations.len();
+    let rows = s.map.nrows();
+    if let Some(select) = &s.selection {
+        for (b, cb) in select.iter().enumerate() {
+            let Some(cb) = cb else { continue };
+            for (a, ca) in select.iter().enumerate() {
+                if let Some(ca) = ca {
+                    values[slots[cb * n + ca]] += k[b * rows + a];
+                }
+            }
+        }
+        return;
+    }
+    let k = DMatrix::from_column_slice(rows, rows, k);
+    let reduced = s.map.transpose() * k * &s.map;
     for c in 0..n {
         for r in 0..n {
             values[slots[c * n + r]] += reduced[(r, c)];
@@ -113,13 +128,21 @@ impl Assembler {
             let t = beam::transformation(&el.rotation);
             let local = beam::mass(&el.section, el.length);
             let global = t.transpose() * local * t;
-            let k = DMatrix::from_column_slice(12, 12, global.as_slice());
-            scatter_add(values, &self.beam_slots[e], &model.beam_scatter[e], &k);
+            scatter_add(
+                values,
+                &self.beam_slots[e],
+                &model.beam_scatter[e],
+                global.as_slice(),
+            );
         }
         for (e, el) in model.cables.iter().enumerate() {
             let local = cable::mass(&el.section, el.chord.norm());
-            let k = DMatrix::from_column_slice(6, 6, local.as_slice());
-            scatter_add(values, &self.cable_slots[e], &model.cable_scatter[e], &k);
+            scatter_add(
+                values,
+                &self.cable_slots[e],
+                &model.cable_scatter[e],
+                local.as_slice(),
+            );
         }
         m
     }
@@ -127,6 +150,21 @@ impl Assembler {
     /// Internal forces and tangent stiffness at the equation vector `q`, with the initial
     /// stress `prestress[h]` (Pa) in every cable element of hanger `h`.
     pub fn state(&self, model: &Model, q: &[f64], prestress: &[f64]) -> StructuralState {
+        self.evaluate(model, q, prestress, true)
+    }
+
+    /// Internal forces and member forces only; the tangent is left at zero.
+    pub fn forces(&self, model: &Model, q: &[f64], prestress: &[f64]) -> StructuralState {
+        self.evaluate(model, q, prestress, false)
+    }
+
+    fn evaluate(
+        &self,
+        model: &Model,
+        q: &[f64],
+        prestress: &[f64],
+        with_tangent: bool,
+    ) -> StructuralState {
         let mut tangent = self.zeros();
         let mut force = vec![0.0; model.n_equations];
         let mut beam_axial = Vec::with_capacity(model.beams.len());
@@ -137,14 +175,16 @@ impl Assembler {
             let t = beam::transformation(&el.rotation);
             let local = t * model.beam_global_displacements(e, q);
             let r = beam::response(&el.section, el.length, &local);
-            let k = t.transpose() * r.tangent * t;
+            if with_tangent {
+                let k = t.transpose() * r.tangent * t;
+                scatter_add(
+                    values,
+                    &self.beam_slots[e],
+                    &model.beam_scatter[e],
+                    k.as_slice(),
+                );
+            }
             let f = t.transpose() * r.force;
-            scatter_add(
-                values,
-                &self.beam_slots[e],
-                &model.beam_scatter[e],
-                &DMatrix::from_column_slice(12, 12, k.as_slice()),
-            );
             scatter_force(&mut force, &model.beam_scatter[e], f.as_slice());
             beam_axial.push(r.axial_force);
             beam_local_force.push(r.force);
@@ -152,12 +192,14 @@ impl Assembler {
         for (e, el) in model.cables.iter().enumerate() {
             let u = model.cable_displacements(e, q);
             let r = cable::response(&el.section, &el.chord, prestress[el.hanger], &u);
-            scatter_add(
-                values,
-                &self.cable_slots[e],
-                &model.cable_scatter[e],
-                &DMatrix::from_column_slice(6, 6, r.tangent.as_slice()),
-            );
+            if with_tangent {
+                scatter_add(
+                    values,
+                    &self.cable_slots[e],
+                    &model.cable_scatter[e],
+                    r.tangent.as_slice(),
+                );
+            }
             scatter_force(&mut force, &model.cable_scatter[e], r.force.as_slice());
             cable_axial.push(r.axial_force);
         }
@@ -201,6 +243,26 @@ impl Assembler {
             scatter_force(&mut f, &model.beam_scatter[d.element], global.as_slice());
         }
         f
+    }
+
+    /// Adds a beam element's matrix, given in its local axes, into the values of a matrix
+    /// with the model's pattern (scaled by `factor`).
+    pub fn add_beam_local_matrix(
+        &self,
+        model: &Model,
+        values: &mut [f64],
+        element: usize,
+        local: &beam::Mat12,
+        factor: f64,
+    ) {
+        let t = beam::transformation(&model.beams[element].rotation);
+        let global = factor * (t.transpose() * local * t);
+        scatter_add(
+            values,
+            &self.beam_slots[element],
+            &model.beam_scatter[element],
+            global.as_slice(),
+        );
     }
 
     /// Adds a beam element's global load vector (12 dofs) into `f`.

@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use tiedarch::analyses::modal::{self, Mode};
 use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
-use tiedarch::error::Error;
+use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
+use tiedarch::error::{Error, InputError};
+use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::{Scenario, keys};
 
 #[derive(Parser)]
@@ -35,6 +37,35 @@ struct ScenarioArgs {
     json: bool,
 }
 
+#[derive(Args, Clone)]
+#[group(required = true, multiple = false)]
+struct SpeedArgs {
+    /// Normalised speed ϑ (paper eq. 13; tied-arch scenarios).
+    #[arg(long)]
+    theta: Option<f64>,
+    /// Speed in m/s.
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Speed in km/h.
+    #[arg(long)]
+    kmh: Option<f64>,
+    /// α = c / (2 f1 L), f1 the first vertical frequency.
+    #[arg(long)]
+    alpha: Option<f64>,
+}
+
+impl SpeedArgs {
+    fn speed(&self) -> Speed {
+        match (self.theta, self.speed, self.kmh, self.alpha) {
+            (Some(t), ..) => Speed::Theta(t),
+            (_, Some(v), ..) => Speed::MetresPerSecond(v),
+            (_, _, Some(k), _) => Speed::Kmh(k),
+            (.., Some(a)) => Speed::Alpha(a),
+            _ => Speed::Alpha(0.0),
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Prestressed modal analysis: the lowest modes about the dead-load state.
@@ -49,6 +80,59 @@ enum Command {
     Static {
         #[command(flatten)]
         scenario: ScenarioArgs,
+    },
+    /// One passage of the strip: generalized-α with Newton, the DAFs and the spectrum.
+    Run {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        /// Moving-load model: mfm, sa, nsa (the paper's) or nsa-c (consistent moving mass).
+        #[arg(long, default_value = "nsa")]
+        model: String,
+        /// Strip length over span L_p/L (default: the scenario's load.lp_ratio).
+        #[arg(long)]
+        lp_ratio: Option<f64>,
+        /// Freeze the tangent at the prestressed state (one linear solve per step).
+        #[arg(long)]
+        linearised: bool,
+        /// Write the time histories to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        history: Option<std::path::PathBuf>,
+    },
+    /// Many passages in parallel: every combination of models, speeds, strip lengths and
+    /// `--set key=v1,v2` values; one row per case.
+    Sweep {
+        /// Built-in scenario name or TOML path.
+        #[arg(long, default_value = "paper-300")]
+        scenario: String,
+        /// Models, comma-separated.
+        #[arg(long, default_value = "mfm,sa,nsa")]
+        models: String,
+        /// ϑ range A:B:STEP (inclusive) or a comma list.
+        #[arg(long)]
+        theta: Option<String>,
+        /// Speed range in m/s, A:B:STEP or a list.
+        #[arg(long)]
+        speed: Option<String>,
+        /// Speed range in km/h, A:B:STEP or a list.
+        #[arg(long)]
+        kmh: Option<String>,
+        /// Strip lengths L_p/L, a comma list.
+        #[arg(long)]
+        lp_ratio: Option<String>,
+        /// Override a key with one value or a comma list of values (repeatable).
+        #[arg(long = "set", value_name = "KEY=V1,V2")]
+        sets: Vec<String>,
+        /// Freeze the tangent at the prestressed state.
+        #[arg(long)]
+        linearised: bool,
+        /// Write the rows to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<std::path::PathBuf>,
+        /// Print the rows as a JSON array.
+        #[arg(long)]
+        json: bool,
     },
     /// The scenario keys with their units, meanings, ranges and defaults.
     Keys {
@@ -156,6 +240,98 @@ fn run(cli: Cli) -> Result<(), Error> {
                 );
             }
         }
+        Command::Run {
+            scenario,
+            speed,
+            model,
+            lp_ratio,
+            linearised,
+            history,
+        } => {
+            let model = parse_model(&model)?;
+            let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
+            let case = Case {
+                model,
+                speed: speed.speed(),
+                lp_ratio,
+                linearised,
+            };
+            let (row, result) = sweep::run_case(&variant, &case, &|| false)?;
+            if let Some(path) = history {
+                write_history(&path, &result.history, &result.reference)?;
+            }
+            if scenario.json {
+                print_json(&row);
+            } else {
+                print_rows(std::slice::from_ref(&row));
+            }
+            if let Some(e) = result.diverged {
+                return Err(e.into());
+            }
+        }
+        Command::Sweep {
+            scenario,
+            models,
+            theta,
+            speed,
+            kmh,
+            lp_ratio,
+            sets,
+            linearised,
+            csv,
+            json,
+        } => {
+            let models = models
+                .split(',')
+                .map(parse_model)
+                .collect::<Result<Vec<_>, _>>()?;
+            let speeds: Vec<Speed> = match (theta, speed, kmh) {
+                (Some(t), None, None) => parse_range("--theta", &t)?
+                    .into_iter()
+                    .map(Speed::Theta)
+                    .collect(),
+                (None, Some(v), None) => parse_range("--speed", &v)?
+                    .into_iter()
+                    .map(Speed::MetresPerSecond)
+                    .collect(),
+                (None, None, Some(k)) => parse_range("--kmh", &k)?
+                    .into_iter()
+                    .map(Speed::Kmh)
+                    .collect(),
+                _ => {
+                    return Err(InputError::invalid(
+                        "--theta/--speed/--kmh",
+                        "none or several",
+                        "exactly one of them",
+                    )
+                    .into());
+                }
+            };
+            let lps: Vec<Option<f64>> = match lp_ratio {
+                Some(l) => parse_list("--lp-ratio", &l)?
+                    .into_iter()
+                    .map(Some)
+                    .collect(),
+                None => vec![None],
+            };
+            let rows = sweep_rows(&scenario, &sets, &models, &speeds, &lps, linearised)?;
+            if let Some(path) = csv {
+                let mut text = String::from(sweep::CSV_HEADER);
+                text.push('\n');
+                for r in &rows {
+                    text.push_str(&sweep::csv_line(r));
+                    text.push('\n');
+                }
+                std::fs::write(&path, text).map_err(|e| {
+                    InputError::invalid("--csv", path.display(), format!("a writable path ({e})"))
+                })?;
+            }
+            if json {
+                print_json(&rows);
+            } else {
+                print_rows(&rows);
+            }
+        }
         Command::Keys { markdown } => {
             if markdown {
                 print!("{}", keys::markdown_table());
@@ -174,6 +350,218 @@ fn run(cli: Cli) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+fn parse_model(name: &str) -> Result<MassModel, InputError> {
+    MassModel::parse(name).ok_or_else(|| {
+        InputError::invalid("--model", format!("`{name}`"), "one of mfm, sa, nsa, nsa-c")
+    })
+}
+
+/// `A:B:STEP` (inclusive of B within a tenth of a step) or a comma list.
+fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>, InputError> {
+    let bad = || {
+        InputError::invalid(
+            flag,
+            format!("`{text}`"),
+            "A:B:STEP with STEP > 0 and A ≤ B, or a comma list of numbers",
+        )
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() == 3 {
+        let v: Vec<f64> = parts
+            .iter()
+            .map(|p| p.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad())?;
+        let (a, b, step) = (v[0], v[1], v[2]);
+        if !(step > 0.0 && a <= b && ((b - a) / step) < 10_000.0) {
+            return Err(bad());
+        }
+        let count = ((b - a) / step + 0.1).floor() as usize;
+        return Ok((0..=count).map(|i| a + step * i as f64).collect());
+    }
+    parse_list(flag, text)
+}
+
+fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, InputError> {
+    text.split(',')
+        .map(|p| {
+            p.trim().parse::<f64>().map_err(|_| {
+                InputError::invalid(flag, format!("`{text}`"), "a comma list of numbers")
+            })
+        })
+        .collect()
+}
+
+/// Runs every case of a sweep in parallel, with a progress bar on a terminal; Ctrl-C stops
+/// cleanly and keeps the finished rows.
+fn sweep_rows(
+    scenario: &str,
+    sets: &[String],
+    models: &[MassModel],
+    speeds: &[Speed],
+    lps: &[Option<f64>],
+    linearised: bool,
+) -> Result<Vec<Row>, Error> {
+    use rayon::prelude::*;
+    use std::io::IsTerminal;
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    // Every combination of the --set lists is a variant, built and prestressed once.
+    let mut combos: Vec<Vec<String>> = vec![Vec::new()];
+    for set in sets {
+        let (key, values) = set
+            .split_once('=')
+            .ok_or_else(|| InputError::SetSyntax { arg: set.clone() })?;
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                values
+                    .split(',')
+                    .map(move |v| [c.clone(), vec![format!("{key}={}", v.trim())]].concat())
+            })
+            .collect();
+    }
+    let variants: Vec<Variant> = combos
+        .par_iter()
+        .map(|c| Variant::new(scenario, c))
+        .collect::<Result<_, _>>()?;
+    let cases: Vec<(usize, Case)> = variants
+        .iter()
+        .enumerate()
+        .flat_map(|(v, _)| {
+            models.iter().flat_map(move |&model| {
+                lps.iter().flat_map(move |&lp_ratio| {
+                    speeds.iter().map(move |&speed| {
+                        (
+                            v,
+                            Case {
+                                model,
+                                speed,
+                                lp_ratio,
+                                linearised,
+                            },
+                        )
+                    })
+                })
+            })
+        })
+        .collect();
+    let stop = Arc::new(AtomicBool::new(false));
+    let handler_stop = Arc::clone(&stop);
+    // A second handler cannot be installed (e.g. in tests); the sweep then just runs on.
+    let _ = ctrlc::set_handler(move || handler_stop.store(true, Ordering::SeqCst));
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(cases.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let cancel = || stop.load(Ordering::SeqCst);
+    let results: Vec<Option<Result<Row, Error>>> = cases
+        .par_iter()
+        .map(|(v, case)| {
+            if cancel() {
+                return None;
+            }
+            let out = sweep::run_case(&variants[*v], case, &cancel).map(|(row, _)| row);
+            bar.inc(1);
+            (!cancel()).then_some(out)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut rows = Vec::new();
+    for r in results.into_iter().flatten() {
+        rows.push(r?);
+    }
+    if cancel() {
+        eprintln!(
+            "interrupted: {} of {} cases finished",
+            rows.len(),
+            cases.len()
+        );
+    }
+    Ok(rows)
+}
+
+fn print_rows(rows: &[Row]) {
+    println!(
+        "{:<6} {:>6} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7}",
+        "model",
+        "theta",
+        "c [m/s]",
+        "Lp/L",
+        "alpha",
+        "u3 .50",
+        "u3 .75",
+        "crown",
+        "M2 gird",
+        "M2 arch",
+        "N hang",
+        "dN hang",
+        "steps",
+        "wall s"
+    );
+    let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+    for r in rows {
+        println!(
+            "{:<6} {:>6} {:>8.2} {:>6.2} {:>6.3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7.3}{}",
+            r.model,
+            r.theta.map_or("-".into(), |t| format!("{t:.3}")),
+            r.speed_mps,
+            r.lp_ratio,
+            r.alpha,
+            f(r.daf.girder_u3_050),
+            f(r.daf.girder_u3_075),
+            f(r.daf.arch_u3_crown),
+            f(r.daf.girder_m2_max),
+            f(r.daf.arch_m2_max),
+            f(r.daf.hanger_n_max),
+            f(r.daf.hanger_dn_max),
+            r.steps,
+            r.wall_s,
+            r.message
+                .as_ref()
+                .map_or(String::new(), |m| format!("  {m}"))
+        );
+    }
+}
+
+fn write_history(
+    path: &std::path::Path,
+    history: &[tiedarch::analyses::responses::Sample],
+    reference: &[tiedarch::analyses::responses::Sample],
+) -> Result<(), Error> {
+    let mut text = String::from(
+        "t_s,front_m,girder_u3_0.50_m,girder_u3_0.75_m,girder_a3_0.50_ms2,girder_a3_0.75_ms2,arch_u3_crown_m,static_girder_u3_0.50_m,static_girder_u3_0.75_m,static_arch_u3_crown_m\n",
+    );
+    for (i, s) in history.iter().enumerate() {
+        let r = reference.get(i);
+        let st = |f: &dyn Fn(&tiedarch::analyses::responses::Sample) -> f64| {
+            r.map_or(String::new(), |r| format!("{:.9e}", f(r)))
+        };
+        text.push_str(&format!(
+            "{:.6},{:.4},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{}\n",
+            s.time,
+            s.front,
+            s.girder_u3_050,
+            s.girder_u3_075,
+            s.girder_a3_050,
+            s.girder_a3_075,
+            s.arch_u3_crown,
+            st(&|x| x.girder_u3_050),
+            st(&|x| x.girder_u3_075),
+            st(&|x| x.arch_u3_crown)
+        ));
+    }
+    std::fs::write(path, text).map_err(|e| {
+        InputError::invalid(
+            "--history",
+            path.display(),
+            format!("a writable path ({e})"),
+        )
+        .into()
+    })
 }
 
 /// Runs the CLI and maps errors to exit codes.

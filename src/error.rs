@@ -97,6 +97,16 @@ pub enum SolverError {
         /// The tolerance asked for.
         tolerance: f64,
     },
+    /// A transient run that stopped because its response diverged.
+    #[error("diverged at t = {time:.3} s (step {step}): {cause}")]
+    Diverged {
+        /// Time reached, s.
+        time: f64,
+        /// Step index.
+        step: usize,
+        /// What happened and its likely cause.
+        cause: String,
+    },
     /// A non-finite number appeared.
     #[error("{what}: a non-finite value appeared ({detail})")]
     NonFinite {

@@ -7,6 +7,7 @@ pub mod analyses;
 pub mod assembly;
 pub mod elements;
 pub mod error;
+pub mod loads;
 pub mod model;
 pub mod scenario;
 pub mod solvers;

@@ -1,7 +1,11 @@
 //! Analyses built on the model and the solvers: the prestressed state, its modes, static
 //! live-load responses and spectra.
 
+pub mod dynamic_amplification;
 pub mod modal;
+pub mod passage;
 pub mod prestressed;
+pub mod responses;
 pub mod spectrum;
 pub mod static_live;
+pub mod sweep;

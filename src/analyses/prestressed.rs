@@ -57,6 +57,17 @@ impl PrestressedBridge {
         })
     }
 
+    /// The out-of-balance force left in the dead-load state, F_dead − f_int(q_dead) (at the
+    /// static tolerance). Later analyses subtract it, so that they measure their own
+    /// residuals about an exact equilibrium.
+    pub fn dead_residual(&self) -> Vec<f64> {
+        self.dead_load
+            .iter()
+            .zip(&self.dead.solution.state.force)
+            .map(|(f, g)| f - g)
+            .collect()
+    }
+
     /// The tangent stiffness of the prestressed dead-load state.
     pub fn tangent(&self) -> &SparseMatrix {
         &self.dead.solution.state.tangent

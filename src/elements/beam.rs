@@ -64,6 +64,19 @@ pub fn response(section: &BeamSection, length: f64, q: &Vec12) -> BeamResponse {
     }
 }
 
+/// The axial force N = EA ε̄ alone (what [`response`] computes, without the vectors).
+pub fn axial_force(section: &BeamSection, length: f64, q: &Vec12) -> f64 {
+    let eps: f64 = gauss_01(3)
+        .iter()
+        .map(|&(xi, w)| {
+            let s = BeamShape::at(xi, length);
+            let (ux, vx, wx) = (s.u_x.dot(q), s.v_x.dot(q), s.w_x.dot(q));
+            w * (ux + 0.5 * (ux * ux + vx * vx + wx * wx))
+        })
+        .sum();
+    section.e * section.area * eps
+}
+
 /// The consistent mass matrix ∫ [μ (NuᵀNu + NvᵀNv + NwᵀNw) + I_m NφᵀNφ] dx, with I_m the
 /// torsional mass inertia per metre.
 pub fn mass(section: &BeamSection, length: f64) -> Mat12 {

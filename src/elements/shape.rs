@@ -23,6 +23,8 @@ pub struct BeamShape {
     pub v_x: Row12,
     /// d²v/dx².
     pub v_xx: Row12,
+    /// d³v/dx³ (constant along the element).
+    pub v_xxx: Row12,
     /// Deflection w (local z).
     pub w: Row12,
     /// dw/dx.
@@ -66,12 +68,15 @@ impl BeamShape {
     pub fn at(xi: f64, length: f64) -> Self {
         let l = length;
         let (h, hx, hxx) = hermite(xi);
+        // Third ξ-derivatives of [H1, H2/ℓ, H3, H4/ℓ].
+        let hxxx = [12.0, 6.0, -12.0, 6.0];
         let mut s = Self {
             u: Row12::zeros(),
             u_x: Row12::zeros(),
             v: Row12::zeros(),
             v_x: Row12::zeros(),
             v_xx: Row12::zeros(),
+            v_xxx: Row12::zeros(),
             w: Row12::zeros(),
             w_x: Row12::zeros(),
             w_xx: Row12::zeros(),
@@ -95,6 +100,7 @@ impl BeamShape {
             s.v[dof] = sign * scale * h[a];
             s.v_x[dof] = sign * scale * hx[a] / l;
             s.v_xx[dof] = sign * scale * hxx[a] / (l * l);
+            s.v_xxx[dof] = sign * scale * hxxx[a] / (l * l * l);
             let (dof, scale, sign) = w_dofs[a];
             s.w[dof] = sign * scale * h[a];
             s.w_x[dof] = sign * scale * hx[a] / l;

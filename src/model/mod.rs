@@ -107,6 +107,9 @@ pub struct Scatter {
     pub equations: Vec<usize>,
     /// `n_element_dofs × equations.len()`.
     pub map: DMatrix<f64>,
+    /// Where every row of `map` is a single 1 or empty (no rigid arm): the column of each
+    /// element dof, for direct scattering.
+    pub selection: Option<Vec<Option<usize>>>,
 }
 
 /// The model: geometry, elements, loads and equation numbering.
@@ -227,7 +230,19 @@ impl Model {
                 }
             }
         }
-        Scatter { equations, map }
+        let selection = rows
+            .iter()
+            .map(|row| match row.as_slice() {
+                [] => Some(None),
+                [(e, c)] if *c == 1.0 => equations.binary_search(e).ok().map(Some),
+                _ => None,
+            })
+            .collect();
+        Scatter {
+            equations,
+            map,
+            selection,
+        }
     }
 
     /// The six displacements (U1, U2, U3, Ψ1, Ψ2, Ψ3) of a node from the equation vector
@@ -248,6 +263,14 @@ impl Model {
     ) -> crate::elements::beam::Vec12 {
         let s = &self.beam_scatter[element];
         let mut out = crate::elements::beam::Vec12::zeros();
+        if let Some(select) = &s.selection {
+            for (i, col) in select.iter().enumerate() {
+                if let Some(c) = col {
+                    out[i] = q[s.equations[*c]];
+                }
+            }
+            return out;
+        }
         for i in 0..12 {
             out[i] = (0..s.equations.len())
                 .map(|j| s.map[(i, j)] * q[s.equations[j]])

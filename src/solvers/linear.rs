@@ -3,9 +3,33 @@
 
 use crate::assembly::SparseMatrix;
 use crate::error::SolverError;
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
-use faer::{ColMut, MatMut, Side};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::lu::{self as sparse_lu, LuRef, LuSymbolicParams, NumericLu, SymbolicLu};
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::{ColMut, Conj, MatMut, Par, Side};
+use std::sync::Arc;
+
+/// A sparse LU with partial pivoting, always in faer's supernodal form: on this program's
+/// matrices (a few thousand equations from beams and cables) it factorises several times
+/// faster than the simplicial form that faer's heuristic picks by default.
+#[derive(Debug)]
+pub struct SupernodalLu {
+    symbolic: Arc<SymbolicLu<usize>>,
+    numeric: NumericLu<usize, f64>,
+}
+
+impl SupernodalLu {
+    fn solve(&self, rhs: MatMut<'_, f64>) {
+        let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
+        let mut buffer = MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq),
+        );
+        lu.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
+    }
+}
 
 /// A numeric factorisation ready to solve.
 #[derive(Debug)]
@@ -13,7 +37,7 @@ pub enum Factorization {
     /// Sparse Cholesky of a symmetric positive definite matrix.
     Cholesky(Llt<usize, f64>),
     /// Sparse LU with partial pivoting (non-symmetric or indefinite matrices).
-    Lu(Box<Lu<usize, f64>>),
+    Lu(Box<SupernodalLu>),
 }
 
 impl Factorization {
@@ -22,7 +46,7 @@ impl Factorization {
         let col = ColMut::from_slice_mut(rhs);
         match self {
             Self::Cholesky(f) => f.solve_in_place(col),
-            Self::Lu(f) => f.solve_in_place(col),
+            Self::Lu(f) => f.solve(col.as_mat_mut()),
         }
     }
 
@@ -30,7 +54,7 @@ impl Factorization {
     pub fn solve_mat_in_place(&self, rhs: MatMut<'_, f64>) {
         match self {
             Self::Cholesky(f) => f.solve_in_place(rhs),
-            Self::Lu(f) => f.solve_in_place(rhs),
+            Self::Lu(f) => f.solve(rhs),
         }
     }
 }
@@ -39,7 +63,7 @@ impl Factorization {
 #[derive(Debug, Default)]
 pub struct LinearSolver {
     cholesky: Option<SymbolicLlt<usize>>,
-    lu: Option<SymbolicLu<usize>>,
+    lu: Option<Arc<SymbolicLu<usize>>>,
 }
 
 impl LinearSolver {
@@ -76,16 +100,35 @@ impl LinearSolver {
             detail,
         };
         if self.lu.is_none() {
-            self.lu =
-                Some(SymbolicLu::try_new(a.symbolic()).map_err(|e| singular(format!("{e:?}")))?);
+            let params = LuSymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            let symbolic = sparse_lu::factorize_symbolic_lu(a.symbolic(), params)
+                .map_err(|e| singular(format!("{e:?}")))?;
+            self.lu = Some(Arc::new(symbolic));
         }
         let symbolic = self
             .lu
             .clone()
             .ok_or_else(|| singular("no symbolic analysis".into()))?;
-        Lu::try_new_with_symbolic(symbolic, a.as_ref())
-            .map(|f| Factorization::Lu(Box::new(f)))
-            .map_err(|e| singular(format!("{e:?}")))
+        let mut numeric = NumericLu::new();
+        let mut buffer = MemBuffer::new(
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        symbolic
+            .factorize_numeric_lu(
+                &mut numeric,
+                a.as_ref(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                Default::default(),
+            )
+            .map_err(|e| singular(format!("{e:?}")))?;
+        Ok(Factorization::Lu(Box::new(SupernodalLu {
+            symbolic,
+            numeric,
+        })))
     }
 
     /// Cholesky where the matrix is positive definite, LU otherwise.

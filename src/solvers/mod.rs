@@ -5,4 +5,5 @@ pub mod eigen;
 pub mod generalized_alpha;
 pub mod linear;
 pub mod static_newton;
+pub mod transient;
 pub mod zero_configuration;

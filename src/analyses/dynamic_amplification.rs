@@ -1,0 +1,215 @@
+//! The quasi-static reference and the dynamic amplification factors (paper eq. 9; spec
+//! "Dynamic amplification factors"):
+//! Φ^X = max over the observation period |X_dyn(t)| / max over load positions |X_st|,
+//! X the live part of a response and X_st its value with the same strip, without inertia,
+//! at each position of its passage.
+
+use super::prestressed::PrestressedBridge;
+use super::responses::{self, Sample};
+use crate::error::SolverError;
+use crate::loads::MovingLoad;
+use crate::solvers::linear::{Factorization, LinearSolver};
+use crate::solvers::static_newton::norm;
+use crate::solvers::transient::weight_vector;
+use serde::Serialize;
+
+/// Modified-Newton iterations allowed per load position of the nonlinear reference.
+pub const MAX_ITERATIONS: usize = 60;
+
+/// The quasi-static responses with the load's front at c·t for each of `times`: its weight
+/// only, solved linearly about the prestressed state (`linearised`) or with
+/// the members' geometric nonlinearity (modified Newton on the prestressed tangent).
+pub fn quasi_static(
+    bridge: &PrestressedBridge,
+    load: &MovingLoad,
+    times: &[f64],
+    linearised: bool,
+) -> Result<Vec<Sample>, SolverError> {
+    let model = &bridge.model;
+    let dead = &bridge.dead.solution;
+    let n = model.n_equations;
+    let zero = vec![0.0; n];
+    let mut u = vec![0.0; n];
+    let weight = load.weight_only();
+    let lives: Vec<Vec<f64>> = times
+        .iter()
+        .map(|&t| weight_vector(model, &weight, t))
+        .collect();
+    let scale = lives.iter().map(|f| norm(f)).fold(0.0, f64::max).max(1.0);
+    let dead_residual = bridge.dead_residual();
+    let mut solver = LinearSolver::new();
+    let mut factor: Option<Factorization> = None;
+    let mut out = Vec::with_capacity(times.len());
+    for (&t, live) in times.iter().zip(lives) {
+        let front = load.front(t);
+        if linearised {
+            u = live;
+            dead.factorization.solve_in_place(&mut u);
+        } else {
+            // Newton with the tangent refreshed only when the iteration slows: the
+            // factorisation is carried from one load position to the next.
+            let mut converged = false;
+            let mut last = f64::INFINITY;
+            for _ in 0..MAX_ITERATIONS {
+                let total: Vec<f64> = dead.q.iter().zip(&u).map(|(d, x)| d + x).collect();
+                let state = bridge
+                    .assembler
+                    .forces(model, &total, &bridge.dead.prestress);
+                let mut r: Vec<f64> = (0..n)
+                    .map(|i| bridge.dead_load[i] + live[i] - state.force[i] - dead_residual[i])
+                    .collect();
+                let size = norm(&r);
+                if size <= 1e-8 * scale {
+                    converged = true;
+                    break;
+                }
+                if size > 0.25 * last {
+                    let tangent = bridge
+                        .assembler
+                        .state(model, &total, &bridge.dead.prestress)
+                        .tangent;
+                    factor = Some(solver.factor_symmetric(&tangent, "quasi-static tangent")?);
+                }
+                last = size;
+                match &factor {
+                    Some(f) => f.solve_in_place(&mut r),
+                    None => dead.factorization.solve_in_place(&mut r),
+                }
+                u.iter_mut().zip(&r).for_each(|(x, d)| *x += d);
+            }
+            if !converged {
+                return Err(SolverError::NoConvergence {
+                    what: format!("quasi-static reference with the front at {front:.2} m"),
+                    iterations: MAX_ITERATIONS,
+                    residual: f64::NAN,
+                    tolerance: 1e-9,
+                });
+            }
+        }
+        out.push(responses::measure(bridge, &u, &zero, t, front));
+    }
+    Ok(out)
+}
+
+/// The DAFs the paper reports, each on the largest value over the member where it is a
+/// field: max_t max_e |X| / max_pos max_e |X_st|.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Dafs {
+    /// Girder U3 at X1/L = 0.5.
+    #[serde(rename = "girder_u3_0.50")]
+    pub girder_u3_050: Option<f64>,
+    /// Girder U3 at X1/L = 0.75.
+    #[serde(rename = "girder_u3_0.75")]
+    pub girder_u3_075: Option<f64>,
+    /// Arch crown U3.
+    pub arch_u3_crown: Option<f64>,
+    /// Largest girder |M2|.
+    pub girder_m2_max: Option<f64>,
+    /// Largest girder |N| (live).
+    pub girder_n_max: Option<f64>,
+    /// Largest rib |M2|.
+    pub arch_m2_max: Option<f64>,
+    /// Largest rib |N| (live).
+    pub arch_n_max: Option<f64>,
+    /// Largest hanger force, total (dead + live): the paper's measure.
+    pub hanger_n_max: Option<f64>,
+    /// Largest hanger force increment (live).
+    pub hanger_dn_max: Option<f64>,
+}
+
+/// DAFs element by element (paper Figs. 7, 8, 9, 12, 13, 14), None where the static value
+/// vanishes.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Distributions {
+    /// X1 of every girder element's midpoint, m.
+    pub girder_x: Vec<f64>,
+    /// X1 of every rib element's midpoint (rib 0, then rib 1), m.
+    pub rib_x: Vec<f64>,
+    /// Girder M2 DAF per element.
+    pub girder_m2: Vec<Option<f64>>,
+    /// Girder N DAF per element (live).
+    pub girder_n: Vec<Option<f64>>,
+    /// Rib M2 DAF per element.
+    pub rib_m2: Vec<Option<f64>>,
+    /// Rib N DAF per element (live).
+    pub rib_n: Vec<Option<f64>>,
+    /// Hanger DAF on the total force, per hanger.
+    pub hanger_n: Vec<Option<f64>>,
+    /// Hanger DAF on the force increment, per hanger.
+    pub hanger_dn: Vec<Option<f64>>,
+}
+
+fn ratio(dynamic: f64, reference: f64) -> Option<f64> {
+    (reference.abs() > 1e-12 * dynamic.abs().max(1e-300) && reference != 0.0)
+        .then(|| dynamic / reference)
+}
+
+fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
+    samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
+}
+
+fn field_max(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).fold(0.0, f64::max)
+}
+
+/// The DAFs of a run against its quasi-static reference. `dead_hanger` holds the dead-load
+/// force of every hanger.
+pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Dafs {
+    let scalar = |f: &dyn Fn(&Sample) -> f64| ratio(max_abs(dynamic, f), max_abs(reference, f));
+    let dn = |s: &Sample| {
+        s.hanger_n
+            .iter()
+            .zip(dead_hanger)
+            .map(|(n, d)| (n - d).abs())
+            .fold(0.0, f64::max)
+    };
+    Dafs {
+        girder_u3_050: scalar(&|s| s.girder_u3_050),
+        girder_u3_075: scalar(&|s| s.girder_u3_075),
+        arch_u3_crown: scalar(&|s| s.arch_u3_crown),
+        girder_m2_max: scalar(&|s| field_max(&s.girder_m2)),
+        girder_n_max: scalar(&|s| field_max(&s.girder_n)),
+        arch_m2_max: scalar(&|s| field_max(&s.rib_m2)),
+        arch_n_max: scalar(&|s| field_max(&s.rib_n)),
+        hanger_n_max: scalar(&|s| field_max(&s.hanger_n)),
+        hanger_dn_max: scalar(&dn),
+    }
+}
+
+/// The DAF of every element and hanger.
+pub fn distributions(
+    bridge: &PrestressedBridge,
+    dynamic: &[Sample],
+    reference: &[Sample],
+    dead_hanger: &[f64],
+) -> Distributions {
+    let per =
+        |f: &dyn Fn(&Sample) -> &Vec<f64>, offset: &dyn Fn(usize) -> f64| -> Vec<Option<f64>> {
+            let count = dynamic.first().map_or(0, |s| f(s).len());
+            (0..count)
+                .map(|i| {
+                    let d = dynamic
+                        .iter()
+                        .map(|s| (f(s)[i] - offset(i)).abs())
+                        .fold(0.0, f64::max);
+                    let r = reference
+                        .iter()
+                        .map(|s| (f(s)[i] - offset(i)).abs())
+                        .fold(0.0, f64::max);
+                    ratio(d, r)
+                })
+                .collect()
+        };
+    let none = |_: usize| 0.0;
+    let (girder_x, rib_x) = responses::element_stations(bridge);
+    Distributions {
+        girder_x,
+        rib_x,
+        girder_m2: per(&|s| &s.girder_m2, &none),
+        girder_n: per(&|s| &s.girder_n, &none),
+        rib_m2: per(&|s| &s.rib_m2, &none),
+        rib_n: per(&|s| &s.rib_n, &none),
+        hanger_n: per(&|s| &s.hanger_n, &none),
+        hanger_dn: per(&|s| &s.hanger_n, &|i| dead_hanger[i]),
+    }
+}

@@ -1,0 +1,161 @@
+//! One passage of the strip from entry to the end of the observation period: the transient
+//! run, its quasi-static reference, the DAFs and the spectrum of the acceleration at
+//! X1/L = 0.75. The CLI's `run` and `sweep` and the visualiser all go through here.
+
+use super::dynamic_amplification::{self, Dafs, Distributions};
+use super::modal::{self, Mode};
+use super::prestressed::PrestressedBridge;
+use super::responses::Sample;
+use super::spectrum;
+use crate::error::{Error, SolverError};
+use crate::solvers::transient::{StepOutcome, StepRule, Transient, TransientSettings};
+use serde::Serialize;
+use std::sync::Arc;
+
+/// The modes a passage needs: the step rule's periods, f1 for α, and the frequencies the
+/// spectrum's peaks are matched to.
+#[derive(Debug, Clone)]
+pub struct ModalFacts {
+    /// The lowest modes (at least six).
+    pub modes: Vec<Mode>,
+    /// The time-step rule's periods.
+    pub rule: StepRule,
+    /// First vertical frequency f1, Hz.
+    pub first_vertical_hz: f64,
+}
+
+impl ModalFacts {
+    /// Computes the twelve lowest modes of the prestressed bridge.
+    pub fn of(bridge: &PrestressedBridge) -> Result<Self, Error> {
+        let modes = modal::modes(bridge, 12)?;
+        let first_vertical_hz = modes
+            .iter()
+            .find(|m| m.class.is_vertical())
+            .or(modes.first())
+            .map_or(1.0, |m| m.frequency_hz);
+        let sixth = modes.get(5).or(modes.last()).map_or(1.0, |m| m.period_s);
+        Ok(Self {
+            modes,
+            rule: StepRule {
+                sixth_period: sixth,
+                fundamental_period: 1.0 / first_vertical_hz,
+            },
+            first_vertical_hz,
+        })
+    }
+
+    /// α = c / (2 f1 L).
+    pub fn alpha(&self, speed: f64, span: f64) -> f64 {
+        speed / (2.0 * self.first_vertical_hz * span)
+    }
+}
+
+/// A spectral peak of the acceleration and the mode it matches.
+#[derive(Debug, Clone, Serialize)]
+pub struct Peak {
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Amplitude, m/s².
+    pub amplitude: f64,
+    /// The nearest mode within the spectrum's resolution (1-based), if any.
+    pub mode: Option<usize>,
+}
+
+/// Everything a passage produced.
+#[derive(Debug, Clone)]
+pub struct PassageResult {
+    /// Time step, s.
+    pub dt: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Why it stopped early, if it did.
+    pub diverged: Option<SolverError>,
+    /// DAFs (None where the run diverged).
+    pub dafs: Option<Dafs>,
+    /// DAF distributions (None where the run diverged).
+    pub distributions: Option<Distributions>,
+    /// Peaks of the amplitude spectrum of the girder acceleration at X1/L = 0.75.
+    pub peaks: Vec<Peak>,
+    /// The recorded responses.
+    pub history: Vec<Sample>,
+    /// The quasi-static reference at the same load positions.
+    pub reference: Vec<Sample>,
+    /// Wall-clock time, s.
+    pub wall_s: f64,
+}
+
+/// Runs a whole passage. `cancel` is polled between steps (Ctrl-C in sweeps).
+pub fn run(
+    bridge: Arc<PrestressedBridge>,
+    facts: &ModalFacts,
+    settings: TransientSettings,
+    cancel: &dyn Fn() -> bool,
+) -> Result<PassageResult, Error> {
+    let start = web_time::Instant::now();
+    let mut transient = Transient::new(Arc::clone(&bridge), settings.clone(), facts.rule)?;
+    let mut diverged = None;
+    loop {
+        if cancel() {
+            return Err(SolverError::Diverged {
+                time: transient.time(),
+                step: transient.steps(),
+                cause: "cancelled".into(),
+            }
+            .into());
+        }
+        match transient.step() {
+            Ok(StepOutcome::Advanced { .. }) => {}
+            Ok(StepOutcome::Finished) => break,
+            Err(e) => {
+                diverged = Some(e);
+                break;
+            }
+        }
+    }
+    let history = transient.history().to_vec();
+    let (dafs, distributions, reference, peaks) = if diverged.is_none() {
+        let times: Vec<f64> = history.iter().map(|s| s.time).collect();
+        let reference = dynamic_amplification::quasi_static(
+            &bridge,
+            transient.load(),
+            &times,
+            settings.linearised,
+        )?;
+        let dead = &bridge.dead.hanger_forces;
+        let dafs = dynamic_amplification::dafs(&history, &reference, dead);
+        let distributions =
+            dynamic_amplification::distributions(&bridge, &history, &reference, dead);
+        let acc: Vec<f64> = history.iter().map(|s| s.girder_a3_075).collect();
+        let peaks = match spectrum::amplitude_spectrum(&acc, transient.dt()) {
+            Ok(s) => {
+                let found = s.peaks(6, 0.05);
+                let modal: Vec<f64> = facts.modes.iter().map(|m| m.frequency_hz).collect();
+                let matched = spectrum::match_to_modes(&found, &modal, s.resolution_hz);
+                found
+                    .iter()
+                    .zip(matched)
+                    .map(|(p, m)| Peak {
+                        frequency_hz: p.frequency_hz,
+                        amplitude: p.amplitude,
+                        mode: m.map(|i| i + 1),
+                    })
+                    .collect()
+            }
+            Err(_) => Vec::new(),
+        };
+        (Some(dafs), Some(distributions), reference, peaks)
+    } else {
+        (None, None, Vec::new(), Vec::new())
+    };
+    Ok(PassageResult {
+        dt: transient.dt(),
+        steps: transient.steps(),
+        diverged,
+        dafs,
+        distributions,
+        peaks,
+        history,
+        reference,
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,233 @@
+//! Cases and sweeps: a case is one passage (mass model, speed, strip length) on one
+//! variant of a scenario (its `--set` overrides); a sweep is many cases, run in parallel.
+
+use super::dynamic_amplification::Dafs;
+use super::passage::{self, ModalFacts, PassageResult};
+use super::prestressed::PrestressedBridge;
+use crate::error::{Error, InputError};
+use crate::loads::moving_strip::MassModel;
+use crate::scenario::Scenario;
+use crate::solvers::generalized_alpha::GeneralizedAlpha;
+use crate::solvers::transient::TransientSettings;
+use serde::Serialize;
+use std::sync::Arc;
+
+/// How a speed is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// Normalised speed ϑ (paper eq. 13), tied-arch scenarios only.
+    Theta(f64),
+    /// m/s.
+    MetresPerSecond(f64),
+    /// km/h.
+    Kmh(f64),
+    /// α = c / (2 f1 L), f1 the first vertical frequency.
+    Alpha(f64),
+}
+
+/// A built, prestressed variant of a scenario with its modes.
+#[derive(Debug, Clone)]
+pub struct Variant {
+    /// The `--set` overrides that make this variant.
+    pub sets: Vec<String>,
+    /// The prestressed bridge.
+    pub bridge: Arc<PrestressedBridge>,
+    /// Its modes.
+    pub facts: ModalFacts,
+}
+
+impl Variant {
+    /// Loads, builds and prestresses a scenario with overrides, and finds its modes.
+    pub fn new(scenario: &str, sets: &[String]) -> Result<Self, Error> {
+        let s = Scenario::load(scenario, sets)?;
+        let bridge = PrestressedBridge::new(&s)?;
+        let facts = ModalFacts::of(&bridge)?;
+        Ok(Self {
+            sets: sets.to_vec(),
+            bridge: Arc::new(bridge),
+            facts,
+        })
+    }
+
+    /// The speed in m/s and ϑ (where the scenario defines it).
+    pub fn speed(&self, speed: Speed) -> Result<(f64, Option<f64>), InputError> {
+        let scale = self.bridge.properties.as_ref().map(|p| p.speed_scale);
+        let span = self.bridge.model.span;
+        let c = match speed {
+            Speed::Theta(t) => {
+                let s = scale.ok_or_else(|| {
+                    InputError::invalid("--theta", t, "a tied-arch scenario (ϑ of eq. 13 needs the hangers); use --speed, --kmh or --alpha")
+                })?;
+                t * s
+            }
+            Speed::MetresPerSecond(v) => v,
+            Speed::Kmh(k) => k / 3.6,
+            Speed::Alpha(a) => a * 2.0 * self.facts.first_vertical_hz * span,
+        };
+        if !(c.is_finite() && c > 0.0) {
+            return Err(InputError::invalid(
+                "speed",
+                c,
+                "a speed greater than 0 m/s",
+            ));
+        }
+        Ok((c, scale.map(|s| c / s)))
+    }
+}
+
+/// One passage to run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Case {
+    /// The moving-load model.
+    pub model: MassModel,
+    /// The speed.
+    pub speed: Speed,
+    /// L_p / L (None: the scenario's).
+    pub lp_ratio: Option<f64>,
+    /// Freeze the tangent at the prestressed state.
+    pub linearised: bool,
+}
+
+/// A case's result row: the fields of `tiedarch run --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Scenario name.
+    pub scenario: String,
+    /// The variant's overrides.
+    pub sets: Vec<String>,
+    /// Mass model.
+    pub model: &'static str,
+    /// ϑ (tied-arch scenarios).
+    pub theta: Option<f64>,
+    /// Speed, m/s.
+    pub speed_mps: f64,
+    /// Speed, km/h.
+    pub kmh: f64,
+    /// L_p / L.
+    pub lp_ratio: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Generalized-α ρ∞ and its derived parameters.
+    pub rho_inf: f64,
+    /// αm.
+    pub alpha_m: f64,
+    /// αf.
+    pub alpha_f: f64,
+    /// β.
+    pub beta: f64,
+    /// γ.
+    pub gamma: f64,
+    /// Whether the tangent was frozen.
+    pub linearised: bool,
+    /// The DAFs (empty where diverged).
+    pub daf: Dafs,
+    /// α = c / (2 f1 L).
+    pub alpha: f64,
+    /// Peaks of the spectrum of the acceleration at X1/L = 0.75, Hz.
+    pub peak_frequencies_hz: Vec<f64>,
+    /// "ok" or "diverged".
+    pub status: &'static str,
+    /// Why it diverged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+    /// Wall-clock time of the passage, s.
+    pub wall_s: f64,
+}
+
+/// Runs one case.
+pub fn run_case(
+    variant: &Variant,
+    case: &Case,
+    cancel: &dyn Fn() -> bool,
+) -> Result<(Row, PassageResult), Error> {
+    let scenario = &variant.bridge.scenario;
+    let (speed, theta) = variant.speed(case.speed)?;
+    let lp_ratio = case.lp_ratio.unwrap_or(scenario.load.lp_ratio);
+    if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
+        return Err(InputError::invalid(
+            "--lp-ratio",
+            lp_ratio,
+            "a number greater than 0 and at most 10",
+        )
+        .into());
+    }
+    let settings = TransientSettings::strip(
+        &variant.bridge,
+        case.model.terms(),
+        speed,
+        lp_ratio,
+        case.linearised,
+    );
+    let ga = GeneralizedAlpha::new(settings.rho_inf).map_err(|_| {
+        InputError::invalid("run.rho_inf", settings.rho_inf, "a number from 0 to 1")
+    })?;
+    let result = passage::run(
+        Arc::clone(&variant.bridge),
+        &variant.facts,
+        settings,
+        cancel,
+    )?;
+    let row = Row {
+        scenario: scenario.name.clone(),
+        sets: variant.sets.clone(),
+        model: case.model.name(),
+        theta,
+        speed_mps: speed,
+        kmh: speed * 3.6,
+        lp_ratio,
+        steps: result.steps,
+        dt_s: result.dt,
+        rho_inf: ga.rho_inf,
+        alpha_m: ga.alpha_m,
+        alpha_f: ga.alpha_f,
+        beta: ga.beta,
+        gamma: ga.gamma,
+        linearised: case.linearised,
+        daf: result.dafs.clone().unwrap_or_default(),
+        alpha: variant.facts.alpha(speed, variant.bridge.model.span),
+        peak_frequencies_hz: result.peaks.iter().map(|p| p.frequency_hz).collect(),
+        status: if result.diverged.is_some() {
+            "diverged"
+        } else {
+            "ok"
+        },
+        message: result.diverged.as_ref().map(|e| e.to_string()),
+        wall_s: result.wall_s,
+    };
+    Ok((row, result))
+}
+
+/// The CSV header of [`csv_line`].
+pub const CSV_HEADER: &str = "scenario,sets,model,theta,speed_mps,kmh,lp_ratio,alpha,status,daf_girder_u3_0.50,daf_girder_u3_0.75,daf_arch_u3_crown,daf_girder_m2_max,daf_girder_n_max,daf_arch_m2_max,daf_arch_n_max,daf_hanger_n_max,daf_hanger_dn_max,steps,dt_s,wall_s";
+
+/// One CSV line of a row (empty fields where a value is missing).
+pub fn csv_line(r: &Row) -> String {
+    let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
+    let d = &r.daf;
+    [
+        r.scenario.clone(),
+        r.sets.join(" "),
+        r.model.to_string(),
+        o(r.theta),
+        format!("{:.4}", r.speed_mps),
+        format!("{:.3}", r.kmh),
+        format!("{}", r.lp_ratio),
+        format!("{:.5}", r.alpha),
+        r.status.to_string(),
+        o(d.girder_u3_050),
+        o(d.girder_u3_075),
+        o(d.arch_u3_crown),
+        o(d.girder_m2_max),
+        o(d.girder_n_max),
+        o(d.arch_m2_max),
+        o(d.arch_n_max),
+        o(d.hanger_n_max),
+        o(d.hanger_dn_max),
+        r.steps.to_string(),
+        format!("{:.6}", r.dt_s),
+        format!("{:.4}", r.wall_s),
+    ]
+    .join(",")
+}

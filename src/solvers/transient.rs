@@ -1,0 +1,443 @@
+//! The transient run: implicit generalized-α (Chung-Hulbert) with Newton-Raphson in every
+//! step, from the prestressed dead-load state, under the moving strip.
+//!
+//! The balance at the shifted instants (see [`super::generalized_alpha`]) is
+//!
+//! (M + M_ns) a_{n+1−αm} + (C + C_ns) v_{n+1−αf} + f_int(q_dead + u_{n+1−αf}) + K_ns u_{n+1−αf}
+//!   = F_dead + F_ns,
+//!
+//! with u the displacement from the dead-load state, C = aM + bK_T0 (Rayleigh, with the
+//! prestressed tangent), and the strip's matrices taken with its position at t_{n+1−αf}.
+//! The Newton tangent is c_m (M + M_ns) + c_c (C + C_ns) + c_k (K_T + K_ns); it is not
+//! symmetric (C_ns, K_ns), so it is factorised by sparse LU, the symbolic analysis reused.
+//! The linearised option freezes K_T at the prestressed state and f_int at
+//! f_int(q_dead) + K_T0 u: each step is then one linear solve.
+//!
+//! [`Transient::step`] advances one step and returns; the CLI, a background thread and a
+//! browser frame loop all drive the same object.
+
+use super::generalized_alpha::GeneralizedAlpha;
+use super::linear::{LinearSolver, multiply};
+use super::static_newton::norm;
+use crate::analyses::prestressed::PrestressedBridge;
+use crate::analyses::responses::{self, Sample};
+use crate::assembly::{Assembler, SparseMatrix};
+use crate::elements::beam;
+use crate::error::{Error, InputError, SolverError};
+use crate::loads::MovingLoad;
+use crate::loads::moving_strip::{ElementLoad, MovingStrip, Terms};
+use std::sync::Arc;
+
+/// Newton tolerance on the out-of-balance force, relative to the strip's whole weight.
+pub const TOLERANCE: f64 = 1e-8;
+/// Newton iterations allowed per step.
+pub const MAX_ITERATIONS: usize = 25;
+/// A girder displacement larger than span / this is taken as unbounded growth.
+pub const GROWTH_LIMIT: f64 = 20.0;
+
+/// What a run needs besides the bridge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransientSettings {
+    /// What moves, at which speed, with which terms.
+    pub load: MovingLoad,
+    /// Time step, s (None: the spec's rule).
+    pub dt: Option<f64>,
+    /// Free vibration after the tail leaves, s (None: one fundamental vertical period).
+    pub free_vibration_s: Option<f64>,
+    /// Generalized-α ρ∞.
+    pub rho_inf: f64,
+    /// Freeze the tangent at the prestressed state.
+    pub linearised: bool,
+}
+
+impl TransientSettings {
+    /// The scenario's strip (load.p, load.eccentricity, the given L_p/L) at `speed` m/s with
+    /// `terms`, and the scenario's run settings.
+    pub fn strip(
+        bridge: &PrestressedBridge,
+        terms: Terms,
+        speed: f64,
+        lp_ratio: f64,
+        linearised: bool,
+    ) -> Self {
+        let s = &bridge.scenario;
+        Self {
+            load: MovingLoad::Strip(MovingStrip {
+                weight: s.load.p,
+                mass: s.load.p / s.steel.gravity,
+                length: lp_ratio * bridge.model.span,
+                speed,
+                eccentricity: s.load.eccentricity,
+                terms,
+            }),
+            dt: s.run.dt,
+            free_vibration_s: s.run.free_vibration_s,
+            rho_inf: s.run.rho_inf,
+            linearised,
+        }
+    }
+}
+
+/// The modal facts the time-step rule needs (spec "Damping and time integration").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRule {
+    /// Period of the sixth mode, s.
+    pub sixth_period: f64,
+    /// Period of the first vertical mode (the "fundamental"), s.
+    pub fundamental_period: f64,
+}
+
+/// What one call of [`Transient::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// One step was taken.
+    Advanced {
+        /// Newton iterations it took.
+        iterations: usize,
+    },
+    /// The observation period is over; nothing was done.
+    Finished,
+}
+
+/// A resumable transient run.
+#[derive(Debug)]
+pub struct Transient {
+    bridge: Arc<PrestressedBridge>,
+    settings: TransientSettings,
+    integrator: GeneralizedAlpha,
+    damping: SparseMatrix,
+    solver: LinearSolver,
+    dt: f64,
+    end_time: f64,
+    time: f64,
+    steps: usize,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    reference_force: f64,
+    history: Vec<Sample>,
+}
+
+impl Transient {
+    /// Prepares a run at rest in the dead-load state, the strip's front at X1 = 0.
+    pub fn new(
+        bridge: Arc<PrestressedBridge>,
+        settings: TransientSettings,
+        rule: StepRule,
+    ) -> Result<Self, Error> {
+        let integrator = GeneralizedAlpha::new(settings.rho_inf).map_err(|_| {
+            InputError::invalid("run.rho_inf", settings.rho_inf, "a number from 0 to 1")
+        })?;
+        let speed = settings.load.speed();
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(InputError::invalid("speed", speed, "a speed greater than 0 m/s").into());
+        }
+        let model = &bridge.model;
+        let span = model.span;
+        let element = model
+            .girder_elements
+            .iter()
+            .map(|&e| model.beams[e].length)
+            .fold(f64::INFINITY, f64::min);
+        let dt = settings
+            .dt
+            .unwrap_or((rule.sixth_period / 20.0).min(element / speed));
+        let end_time = (span + settings.load.length()) / speed
+            + settings.free_vibration_s.unwrap_or(rule.fundamental_period);
+        let d = &bridge.scenario.damping;
+        let damping = {
+            let mut c = bridge.mass.clone();
+            for ((ci, mi), ki) in c
+                .val_mut()
+                .iter_mut()
+                .zip(bridge.mass.val())
+                .zip(bridge.tangent().val())
+            {
+                *ci = d.rayleigh_a * mi + d.rayleigh_b * ki;
+            }
+            c
+        };
+        // The load's whole weight on the girder, as the Newton tolerance's scale.
+        let weight = settings.load.weight_only();
+        let whole = (0..64)
+            .map(|k| norm(&weight_vector(model, &weight, end_time * k as f64 / 64.0)))
+            .fold(0.0, f64::max);
+        let reference_force = whole.max(1.0);
+        let n = model.n_equations;
+        let first = responses::measure(&bridge, &vec![0.0; n], &vec![0.0; n], 0.0, 0.0);
+        Ok(Self {
+            bridge,
+            settings,
+            integrator,
+            damping,
+            solver: LinearSolver::new(),
+            dt,
+            end_time,
+            time: 0.0,
+            steps: 0,
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            reference_force,
+            history: vec![first],
+        })
+    }
+
+    /// The bridge.
+    pub fn bridge(&self) -> &Arc<PrestressedBridge> {
+        &self.bridge
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TransientSettings {
+        &self.settings
+    }
+
+    /// What moves.
+    pub fn load(&self) -> &MovingLoad {
+        &self.settings.load
+    }
+
+    /// The generalized-α parameters.
+    pub fn integrator(&self) -> &GeneralizedAlpha {
+        &self.integrator
+    }
+
+    /// Time reached, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// End of the observation period, s.
+    pub fn end_time(&self) -> f64 {
+        self.end_time
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// X1 of the load's front now, m.
+    pub fn strip_front(&self) -> f64 {
+        self.settings.load.front(self.time)
+    }
+
+    /// Velocity (equation vector).
+    pub fn velocity(&self) -> &[f64] {
+        &self.v
+    }
+
+    /// Displacement from the dead-load state (equation vector).
+    pub fn displacement(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// Acceleration (equation vector).
+    pub fn acceleration(&self) -> &[f64] {
+        &self.a
+    }
+
+    /// The recorded responses, one sample per step (the first at t = 0).
+    pub fn history(&self) -> &[Sample] {
+        &self.history
+    }
+
+    /// Whether the observation period is over.
+    pub fn is_finished(&self) -> bool {
+        self.time >= self.end_time - 1e-9 * self.dt
+    }
+
+    fn diverged(&self, cause: String) -> SolverError {
+        diverged(self.time + self.dt, self.steps + 1, cause)
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<StepOutcome, SolverError> {
+        if self.is_finished() {
+            return Ok(StepOutcome::Finished);
+        }
+        let bridge = Arc::clone(&self.bridge);
+        let model = &bridge.model;
+        let ga = self.integrator;
+        let dt = self.dt;
+        let t_alpha = self.time + (1.0 - ga.alpha_f) * dt;
+        let loads = self.settings.load.element_loads(model, t_alpha);
+        // The dead state is taken as exact equilibrium: its round-off residual is removed.
+        let mut external: Vec<f64> = bridge.dead.solution.state.force.clone();
+        add_element_forces(model, &loads, &mut external);
+        let n = self.u.len();
+        let (t_next, step_next) = (self.time + dt, self.steps + 1);
+        let bad = |e| diverged(t_next, step_next, format!("invalid integrator state ({e})"));
+        let mut u1 = vec![0.0; n];
+        let (mut v1, mut a1) = (vec![0.0; n], vec![0.0; n]);
+        let (mut um, mut vm, mut am) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        ga.predictor(dt, &self.u, &self.v, &self.a, &mut u1)
+            .map_err(bad)?;
+        let (c_m, c_c, c_k) = ga.effective_coefficients(dt);
+        let mut factorization = None;
+        let mut last = f64::INFINITY;
+        for iteration in 0..MAX_ITERATIONS {
+            ga.newmark_update(dt, &self.u, &self.v, &self.a, &u1, &mut v1, &mut a1)
+                .map_err(bad)?;
+            ga.mid(ga.alpha_f, &self.u, &u1, &mut um).map_err(bad)?;
+            ga.mid(ga.alpha_f, &self.v, &v1, &mut vm).map_err(bad)?;
+            ga.mid(ga.alpha_m, &self.a, &a1, &mut am).map_err(bad)?;
+            // Internal force and tangent of the structure at u_{n+1−αf}.
+            let (internal, tangent) = if self.settings.linearised {
+                let k0u = multiply(bridge.tangent(), &um);
+                (
+                    bridge
+                        .dead
+                        .solution
+                        .state
+                        .force
+                        .iter()
+                        .zip(&k0u)
+                        .map(|(f, k)| f + k)
+                        .collect::<Vec<f64>>(),
+                    None,
+                )
+            } else {
+                let total: Vec<f64> = bridge
+                    .dead
+                    .solution
+                    .q
+                    .iter()
+                    .zip(&um)
+                    .map(|(d, x)| d + x)
+                    .collect();
+                let state = bridge
+                    .assembler
+                    .state(model, &total, &bridge.dead.prestress);
+                (state.force, Some(state.tangent))
+            };
+            let inertia = multiply(&bridge.mass, &am);
+            let damping = multiply(&self.damping, &vm);
+            let mut residual: Vec<f64> = (0..n)
+                .map(|i| external[i] - inertia[i] - damping[i] - internal[i])
+                .collect();
+            for l in &loads {
+                let t = beam::transformation(&model.beams[l.element].rotation);
+                let local = |x: &[f64]| t * model.beam_global_displacements(l.element, x);
+                let f = l.mass * local(&am) + l.damping * local(&vm) + l.stiffness * local(&um);
+                let global = -(t.transpose() * f);
+                Assembler::add_beam_load(model, l.element, global.as_slice(), &mut residual);
+            }
+            let r = norm(&residual);
+            if !r.is_finite() {
+                return Err(self
+                    .diverged("a non-finite residual (NaN): the Newton iteration blew up".into()));
+            }
+            if r <= TOLERANCE * self.reference_force {
+                return self.commit(u1, v1, a1, iteration);
+            }
+            if iteration > 3 && r > 1e6 * last {
+                return Err(self.diverged(format!(
+                    "the Newton iteration diverges (residual {r:.3e} N)"
+                )));
+            }
+            last = r;
+            if factorization.is_none() || tangent.is_some() {
+                let k = tangent.as_ref().unwrap_or(bridge.tangent());
+                let mut j = bridge.mass.clone();
+                let values = j.val_mut();
+                for (((x, m), c), k) in values
+                    .iter_mut()
+                    .zip(bridge.mass.val())
+                    .zip(self.damping.val())
+                    .zip(k.val())
+                {
+                    *x = c_m * m + c_c * c + c_k * k;
+                }
+                for l in &loads {
+                    let local = c_m * l.mass + c_c * l.damping + c_k * l.stiffness;
+                    bridge
+                        .assembler
+                        .add_beam_local_matrix(model, values, l.element, &local, 1.0);
+                }
+                factorization = Some(self.solver.lu(&j, "generalized-α effective matrix").map_err(|e| {
+                    diverged(t_next, step_next, format!("{e}; likely the centripetal term λc² buckling the loaded girder"))
+                })?);
+            }
+            if let Some(f) = &factorization {
+                f.solve_in_place(&mut residual);
+            }
+            let size = u1.iter().fold(1e-6_f64, |m, x| m.max(x.abs()));
+            let step = residual.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            u1.iter_mut().zip(&residual).for_each(|(x, d)| *x += d);
+            if step <= 1e-12 * size {
+                ga.newmark_update(dt, &self.u, &self.v, &self.a, &u1, &mut v1, &mut a1)
+                    .map_err(bad)?;
+                return self.commit(u1, v1, a1, iteration + 1);
+            }
+        }
+        Err(self.diverged(format!(
+            "Newton did not converge in {MAX_ITERATIONS} iterations (residual {last:.3e} N); likely the moving mass destabilising the girder"
+        )))
+    }
+
+    fn commit(
+        &mut self,
+        u: Vec<f64>,
+        v: Vec<f64>,
+        a: Vec<f64>,
+        iterations: usize,
+    ) -> Result<StepOutcome, SolverError> {
+        let bridge = Arc::clone(&self.bridge);
+        let model = &bridge.model;
+        let largest = model
+            .girder_nodes
+            .iter()
+            .map(|&k| model.node_displacement(&u, k)[2].abs())
+            .fold(0.0, f64::max);
+        if !largest.is_finite() {
+            return Err(self.diverged("a non-finite displacement (NaN)".into()));
+        }
+        if largest > model.span / GROWTH_LIMIT {
+            return Err(self.diverged(format!(
+                "the girder displacement grows without bound ({largest:.2} m > L/{GROWTH_LIMIT}); likely the centripetal term λc² acting as a compressive force beyond the loaded girder's buckling speed"
+            )));
+        }
+        self.u = u;
+        self.v = v;
+        self.a = a;
+        self.time += self.dt;
+        self.steps += 1;
+        let front = self.settings.load.front(self.time);
+        self.history.push(responses::measure(
+            &bridge, &self.u, &self.a, self.time, front,
+        ));
+        Ok(StepOutcome::Advanced { iterations })
+    }
+
+    /// The element loads at time t (for drawing the load's forces).
+    pub fn element_loads(&self, t: f64) -> Vec<ElementLoad> {
+        self.settings.load.element_loads(&self.bridge.model, t)
+    }
+}
+
+fn diverged(time: f64, step: usize, cause: String) -> SolverError {
+    SolverError::Diverged { time, step, cause }
+}
+
+/// The global load vector of a load's element forces at time t (for the weight alone, the
+/// moving force).
+pub fn weight_vector(model: &crate::model::Model, load: &MovingLoad, t: f64) -> Vec<f64> {
+    let mut f = vec![0.0; model.n_equations];
+    add_element_forces(model, &load.element_loads(model, t), &mut f);
+    f
+}
+
+/// Adds the element loads' force vectors F_ns into a global vector.
+fn add_element_forces(model: &crate::model::Model, loads: &[ElementLoad], f: &mut [f64]) {
+    for l in loads {
+        let global = beam::transformation(&model.beams[l.element].rotation).transpose() * l.force;
+        Assembler::add_beam_load(model, l.element, global.as_slice(), f);
+    }
+}

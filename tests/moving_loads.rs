@@ -1,0 +1,233 @@
+//! The moving loads under generalized-α on the simply supported beam, against closed forms
+//! and limits (paper Appendix; spec "Moving system").
+
+// Shared with tests/moving_load_reference.rs, which checks these references themselves;
+// this file uses only some of them.
+#[allow(dead_code)]
+#[path = "support/moving_load_series.rs"]
+mod moving_load_series;
+
+use moving_load_series::{moving_force_midspan_daf, moving_strip_midspan_daf};
+use std::sync::Arc;
+use tiedarch::analyses::passage::{self, PassageResult};
+use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::loads::MovingLoad;
+use tiedarch::loads::axle_train::{Axle, AxleTrain};
+use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
+use tiedarch::solvers::linear::multiply;
+use tiedarch::solvers::transient::{StepOutcome, Transient, TransientSettings};
+
+fn beam(sets: &[&str]) -> Variant {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Variant::new("beam", &sets).unwrap()
+}
+
+fn midspan_daf(v: &Variant, model: MassModel, alpha: f64, lp_ratio: f64) -> f64 {
+    let case = Case {
+        model,
+        speed: Speed::Alpha(alpha),
+        lp_ratio: Some(lp_ratio),
+        linearised: true,
+    };
+    run_case(v, &case, &|| false)
+        .unwrap()
+        .0
+        .daf
+        .girder_u3_050
+        .unwrap()
+}
+
+fn run(v: &Variant, load: MovingLoad) -> PassageResult {
+    let s = &v.bridge.scenario;
+    let settings = TransientSettings {
+        load,
+        dt: s.run.dt,
+        free_vibration_s: s.run.free_vibration_s,
+        rho_inf: s.run.rho_inf,
+        linearised: true,
+    };
+    passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap()
+}
+
+#[test]
+fn moving_force_matches_frybas_series() {
+    // A point force (a strip of L_p = 1e-4 L) crossing the undamped beam: the midspan DAF
+    // against Frýba's modal series (Vibration of Solids and Structures under Moving Loads,
+    // 1999, ch. 1), within 1 % for α from 0.1 to 2; the maximum is 1.732 near α = 0.62.
+    let v = beam(&[]);
+    for alpha in [0.1, 0.25, 0.5, 0.62, 1.0, 2.0] {
+        let ours = midspan_daf(&v, MassModel::Mfm, alpha, 1e-4);
+        let series = moving_force_midspan_daf(alpha, 0.0, 20, 1.0);
+        println!("alpha {alpha}: tiedarch {ours:.4}, series {series:.4}");
+        assert!(
+            (ours / series - 1.0).abs() < 0.01,
+            "α = {alpha}: {ours} against {series}"
+        );
+    }
+}
+
+#[test]
+fn moving_strip_matches_the_modal_series() {
+    // A uniform strip of length L_p: the midspan DAF against the modal series solution.
+    let v = beam(&[]);
+    for (alpha, lp) in [(0.2, 1.0), (0.5, 1.0), (1.0, 1.0), (0.5, 0.5)] {
+        let ours = midspan_daf(&v, MassModel::Mfm, alpha, lp);
+        let series = moving_strip_midspan_daf(alpha, 0.0, lp, 20, 1.0);
+        println!("alpha {alpha}, Lp/L {lp}: tiedarch {ours:.4}, series {series:.4}");
+        assert!(
+            (ours / series - 1.0).abs() < 0.01,
+            "α = {alpha}, Lp/L = {lp}: {ours} against {series}"
+        );
+    }
+}
+
+#[test]
+fn consistent_moving_mass_tends_to_the_point_mass_and_the_papers_nsa_does_not() {
+    // A mass of 0.1 μL: the classic moving point mass (an axle with −m(g + D²w/Dt²))
+    // against strips of shrinking length carrying the same mass.
+    let v = beam(&[]);
+    let b = &v.bridge.scenario.beam;
+    let g = v.bridge.scenario.steel.gravity;
+    let mass = 0.1 * b.mass * b.span;
+    let speed = 0.5 * 2.0 * v.facts.first_vertical_hz * b.span;
+    let terms = MassModel::NsaC.terms();
+    let axle = run(
+        &v,
+        MovingLoad::Axles(AxleTrain {
+            axles: vec![Axle {
+                position: 0.0,
+                load: mass * g,
+                mass: Some(mass),
+            }],
+            speed,
+            eccentricity: 0.0,
+            gravity: g,
+            terms,
+        }),
+    );
+    let point = axle.dafs.unwrap().girder_u3_050.unwrap();
+    let strip = |model: MassModel, lp_ratio: f64| {
+        let length = lp_ratio * b.span;
+        let load = MovingStrip {
+            weight: mass * g / length,
+            mass: mass / length,
+            length,
+            speed,
+            eccentricity: 0.0,
+            terms: model.terms(),
+        };
+        run(&v, MovingLoad::Strip(load))
+            .dafs
+            .unwrap()
+            .girder_u3_050
+            .unwrap()
+    };
+    let (consistent, paper) = (strip(MassModel::NsaC, 0.002), strip(MassModel::Nsa, 0.002));
+    let coarse = strip(MassModel::NsaC, 0.05);
+    println!(
+        "point mass {point:.4}; NSA-C strip {consistent:.4} (Lp/L = 0.05: {coarse:.4}); paper's NSA strip {paper:.4}"
+    );
+    assert!(
+        (consistent / point - 1.0).abs() < 0.005,
+        "NSA-C {consistent} against the point mass {point}"
+    );
+    assert!(
+        (consistent / point - 1.0).abs() <= (coarse / point - 1.0).abs() + 1e-6,
+        "tends to it as Lp shrinks"
+    );
+    // The paper's NSA keeps the ∂λ/∂t point terms, which do not vanish as L_p → 0.
+    let excess = paper / point - 1.0;
+    println!(
+        "the paper's NSA exceeds the point mass by {:.2} %",
+        100.0 * excess
+    );
+    assert!(excess > 0.02, "NSA {paper} against the point mass {point}");
+}
+
+#[test]
+fn slow_passages_are_quasi_static_for_every_model() {
+    // c → 0: the DAF tends to 1 for every model (the dynamic part shrinks with α).
+    let v = beam(&["run.dt=0.02", "damping.rayleigh_a=0.5"]);
+    for model in MassModel::ALL {
+        let slow = midspan_daf(&v, model, 0.01, 1.0);
+        let faster = midspan_daf(&v, model, 0.04, 1.0);
+        println!("{}: α 0.01 → {slow:.4}, α 0.04 → {faster:.4}", model.name());
+        assert!((slow - 1.0).abs() < 0.01, "{}: {slow}", model.name());
+        assert!(
+            (slow - 1.0).abs() < (faster - 1.0).abs(),
+            "{}: closer to 1 when slower",
+            model.name()
+        );
+    }
+}
+
+#[test]
+fn weightless_mass_gives_the_moving_force() {
+    // λ → 0 with the weight kept: SA, NSA and NSA-C give the MFM result.
+    let v = beam(&[]);
+    let b = &v.bridge.scenario.beam;
+    let speed = 0.7 * 2.0 * v.facts.first_vertical_hz * b.span;
+    let daf = |model: MassModel, mass_factor: f64| {
+        let p = v.bridge.scenario.load.p;
+        let load = MovingStrip {
+            weight: p,
+            mass: mass_factor * p / 9.81,
+            length: b.span,
+            speed,
+            eccentricity: 0.0,
+            terms: model.terms(),
+        };
+        run(&v, MovingLoad::Strip(load))
+            .dafs
+            .unwrap()
+            .girder_u3_050
+            .unwrap()
+    };
+    let mfm = daf(MassModel::Mfm, 1.0);
+    for model in [MassModel::Sa, MassModel::Nsa, MassModel::NsaC] {
+        let light = daf(model, 1e-6);
+        let heavy = daf(model, 1.0);
+        assert!(
+            (light / mfm - 1.0).abs() < 1e-5,
+            "{}: {light} against MFM {mfm}",
+            model.name()
+        );
+        assert!(
+            (heavy / mfm - 1.0).abs() > 1e-3,
+            "{}: the mass matters at full λ",
+            model.name()
+        );
+    }
+}
+
+#[test]
+fn energy_is_conserved_in_free_vibration_without_dissipation() {
+    // ρ∞ = 1 (the trapezoidal rule) and no damping: after the load has left, the energy
+    // ½vᵀMv + ½uᵀKu stays constant within 0.1 %.
+    let v = beam(&["run.rho_inf=1", "run.free_vibration_s=3"]);
+    let b = &v.bridge.scenario.beam;
+    let speed = 0.6 * 2.0 * v.facts.first_vertical_hz * b.span;
+    let settings = TransientSettings::strip(&v.bridge, MassModel::Nsa.terms(), speed, 0.5, true);
+    let mut t = Transient::new(Arc::clone(&v.bridge), settings, v.facts.rule).unwrap();
+    let leaves = 1.5 * b.span / speed;
+    let mut energies = Vec::new();
+    while let StepOutcome::Advanced { .. } = t.step().unwrap() {
+        if t.time() > leaves + 2.0 * t.dt() {
+            let (u, vel) = (t.displacement(), t.velocity());
+            let mv = multiply(&v.bridge.mass, vel);
+            let ku = multiply(v.bridge.tangent(), u);
+            let e: f64 = 0.5 * vel.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>()
+                + 0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>();
+            energies.push(e);
+        }
+    }
+    let (lo, hi) = energies
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(l, h), &e| (l.min(e), h.max(e)));
+    println!(
+        "{} samples, energy from {lo:.6e} to {hi:.6e} J",
+        energies.len()
+    );
+    assert!(energies.len() > 100 && hi > 0.0);
+    assert!((hi - lo) / hi < 1e-3, "energy drifts by {}", (hi - lo) / hi);
+}
