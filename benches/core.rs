@@ -2,11 +2,16 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use std::sync::Arc;
 use tiedarch::analyses::modal;
+use tiedarch::analyses::passage::ModalFacts;
 use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::assembly::Assembler;
+use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::model::Model;
 use tiedarch::scenario::Scenario;
+use tiedarch::solvers::linear::LinearSolver;
+use tiedarch::solvers::transient::{Transient, TransientSettings};
 
 fn core(c: &mut Criterion) {
     let scenario = Scenario::load("paper-300", &[]).unwrap();
@@ -40,4 +45,9 @@ criterion_group! {
     config = Criterion::default().sample_size(20);
     targets = core
 }
-criterion_main!(benches);
+criterion_group! {
+    name = transits;
+    config = Criterion::default().sample_size(10);
+    targets = transit
+}
+criterion_main!(benches, transits);

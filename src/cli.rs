@@ -13,6 +13,22 @@ use tiedarch::error::{Error, InputError};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::{Scenario, keys};
 
+/// Writes a line to stdout, ignoring a closed pipe (`tiedarch modal | head` must not panic).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// Writes to stdout without a newline, ignoring a closed pipe.
+macro_rules! out_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "tiedarch",
@@ -156,7 +172,7 @@ fn load(args: &ScenarioArgs) -> Result<PrestressedBridge, Error> {
 
 fn print_json(value: &impl Serialize) {
     match serde_json::to_string_pretty(value) {
-        Ok(s) => println!("{s}"),
+        Ok(s) => out!("{s}"),
         Err(e) => eprintln!("error: could not write JSON: {e}"),
     }
 }
@@ -173,13 +189,14 @@ fn run(cli: Cli) -> Result<(), Error> {
                     modes: &found,
                 });
             } else {
-                println!(
+                out!(
                     "{}: {} equations, prestressed modes",
-                    bridge.scenario.name, bridge.model.n_equations
+                    bridge.scenario.name,
+                    bridge.model.n_equations
                 );
-                println!("{:>4}  {:>10}  {:>9}  class", "mode", "f [Hz]", "T [s]");
+                out!("{:>4}  {:>10}  {:>9}  class", "mode", "f [Hz]", "T [s]");
                 for m in &found {
-                    println!(
+                    out!(
                         "{:>4}  {:>10.4}  {:>9.4}  {}",
                         m.index,
                         m.frequency_hz,
@@ -195,21 +212,26 @@ fn run(cli: Cli) -> Result<(), Error> {
             if scenario.json {
                 print_json(&report);
             } else {
-                println!(
+                out!(
                     "{}: {} equations, dead-load zero configuration",
-                    report.scenario, report.dofs
+                    report.scenario,
+                    report.dofs
                 );
-                println!(
+                out!(
                     "post-tensioning Newton iterations {}, largest anchor |U3| {:.3e} m",
-                    report.newton_iterations, report.max_anchor_residual_m
+                    report.newton_iterations,
+                    report.max_anchor_residual_m
                 );
                 let m = bridge.model.hangers.len() / 2;
-                println!(
+                out!(
                     "{:>7}  {:>8}  {:>14}  {:>14}",
-                    "hanger", "X1 [m]", "N(-B/2) [kN]", "N(+B/2) [kN]"
+                    "hanger",
+                    "X1 [m]",
+                    "N(-B/2) [kN]",
+                    "N(+B/2) [kN]"
                 );
                 for i in 0..m {
-                    println!(
+                    out!(
                         "{:>7}  {:>8.2}  {:>14.1}  {:>14.1}",
                         i + 1,
                         bridge.model.hangers[i].x1,
@@ -217,24 +239,24 @@ fn run(cli: Cli) -> Result<(), Error> {
                         report.hanger_forces_n[m + i] / 1e3
                     );
                 }
-                println!(
+                out!(
                     "girder axial force at midspan (tie): {:.1} kN",
                     report.girder_axial_midspan_n / 1e3
                 );
-                println!(
+                out!(
                     "rib axial force at the crown:        {:.1} kN",
                     report.arch_axial_crown_n / 1e3
                 );
                 let l = &report.live;
-                println!("live strip p over the whole span, quasi-static increment:");
-                println!("  girder U3 at X1/L = 0.50: {:.4} m", l.girder_u3_050);
-                println!("  girder U3 at X1/L = 0.75: {:.4} m", l.girder_u3_075);
-                println!("  arch crown U3:            {:.4} m", l.arch_u3_crown_m);
-                println!(
+                out!("live strip p over the whole span, quasi-static increment:");
+                out!("  girder U3 at X1/L = 0.50: {:.4} m", l.girder_u3_050);
+                out!("  girder U3 at X1/L = 0.75: {:.4} m", l.girder_u3_075);
+                out!("  arch crown U3:            {:.4} m", l.arch_u3_crown_m);
+                out!(
                     "  largest hanger ΔN:        {:.1} kN",
                     l.hanger_dn_max_n / 1e3
                 );
-                println!(
+                out!(
                     "  largest girder |ΔM2|:     {:.1} kN m",
                     l.girder_m2_max_nm / 1e3
                 );
@@ -334,10 +356,10 @@ fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Keys { markdown } => {
             if markdown {
-                print!("{}", keys::markdown_table());
+                out_raw!("{}", keys::markdown_table());
             } else {
                 for k in keys::KEYS {
-                    println!(
+                    out!(
                         "{:<32} {:<10} {} [{}; default {}]",
                         k.key,
                         k.unit,
@@ -485,7 +507,7 @@ fn sweep_rows(
 }
 
 fn print_rows(rows: &[Row]) {
-    println!(
+    out!(
         "{:<6} {:>6} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7}",
         "model",
         "theta",
@@ -504,7 +526,7 @@ fn print_rows(rows: &[Row]) {
     );
     let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
     for r in rows {
-        println!(
+        out!(
             "{:<6} {:>6} {:>8.2} {:>6.2} {:>6.3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7.3}{}",
             r.model,
             r.theta.map_or("-".into(), |t| format!("{t:.3}")),

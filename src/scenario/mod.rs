@@ -301,7 +301,7 @@ pub struct Mesh {
 impl Default for Mesh {
     fn default() -> Self {
         Self {
-            girder_per_panel: 8,
+            girder_per_panel: 4,
             arch_per_panel: 8,
             hanger_elements: 8,
             strut_elements: 1,

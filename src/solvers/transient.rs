@@ -32,8 +32,11 @@ use std::sync::Arc;
 pub const TOLERANCE: f64 = 1e-8;
 /// Newton iterations allowed per step.
 pub const MAX_ITERATIONS: usize = 25;
-/// A girder displacement larger than span / this is taken as unbounded growth.
-pub const GROWTH_LIMIT: f64 = 20.0;
+/// A girder displacement more than this many times the largest static deflection under
+/// the load (linear, over its positions) is taken as unbounded growth: no train-bridge
+/// resonance of a damped bridge comes near it, while an unstable moving mass passes it
+/// within a few steps.
+pub const GROWTH_LIMIT: f64 = 10.0;
 
 /// What a run needs besides the bridge.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,6 +118,7 @@ pub struct Transient {
     v: Vec<f64>,
     a: Vec<f64>,
     reference_force: f64,
+    static_deflection: f64,
     history: Vec<Sample>,
 }
 
@@ -157,11 +161,16 @@ impl Transient {
             }
             c
         };
-        // The load's whole weight on the girder, as the Newton tolerance's scale.
+        // The load's weight on the girder at 64 positions: the Newton tolerance's scale, and
+        // the largest linear static deflection, the scale of the growth check.
         let weight = settings.load.weight_only();
-        let whole = (0..64)
-            .map(|k| norm(&weight_vector(model, &weight, end_time * k as f64 / 64.0)))
-            .fold(0.0, f64::max);
+        let (mut whole, mut deflection) = (0.0_f64, 0.0_f64);
+        for k in 0..64 {
+            let mut f = weight_vector(model, &weight, end_time * k as f64 / 64.0);
+            whole = whole.max(norm(&f));
+            bridge.dead.solution.factorization.solve_in_place(&mut f);
+            deflection = deflection.max(max_girder_u3(model, &f));
+        }
         let reference_force = whole.max(1.0);
         let n = model.n_equations;
         let first = responses::measure(&bridge, &vec![0.0; n], &vec![0.0; n], 0.0, 0.0);
@@ -179,6 +188,7 @@ impl Transient {
             v: vec![0.0; n],
             a: vec![0.0; n],
             reference_force,
+            static_deflection: deflection,
             history: vec![first],
         })
     }
@@ -391,17 +401,14 @@ impl Transient {
     ) -> Result<StepOutcome, SolverError> {
         let bridge = Arc::clone(&self.bridge);
         let model = &bridge.model;
-        let largest = model
-            .girder_nodes
-            .iter()
-            .map(|&k| model.node_displacement(&u, k)[2].abs())
-            .fold(0.0, f64::max);
+        let largest = max_girder_u3(model, &u);
         if !largest.is_finite() {
             return Err(self.diverged("a non-finite displacement (NaN)".into()));
         }
-        if largest > model.span / GROWTH_LIMIT {
+        if largest > GROWTH_LIMIT * self.static_deflection {
             return Err(self.diverged(format!(
-                "the girder displacement grows without bound ({largest:.2} m > L/{GROWTH_LIMIT}); likely the centripetal term λc² acting as a compressive force beyond the loaded girder's buckling speed"
+                "the girder displacement grows without bound ({largest:.3} m, more than {GROWTH_LIMIT} times the largest static deflection {:.3} m); likely the centripetal term λc² acting as a compressive force beyond the loaded girder's buckling speed",
+                self.static_deflection
             )));
         }
         self.u = u;
@@ -440,4 +447,13 @@ fn add_element_forces(model: &crate::model::Model, loads: &[ElementLoad], f: &mu
         let global = beam::transformation(&model.beams[l.element].rotation).transpose() * l.force;
         Assembler::add_beam_load(model, l.element, global.as_slice(), f);
     }
+}
+
+/// The largest |U3| over the girder's nodes.
+fn max_girder_u3(model: &crate::model::Model, u: &[f64]) -> f64 {
+    model
+        .girder_nodes
+        .iter()
+        .map(|&k| model.node_displacement(u, k)[2].abs())
+        .fold(0.0, f64::max)
 }

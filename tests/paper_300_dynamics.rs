@@ -1,0 +1,93 @@
+//! Slow studies of paper-300 passages, run in release by CI's own step
+//! (`cargo test --release --test paper_300_dynamics -- --ignored`).
+
+use tiedarch::analyses::dynamic_amplification::Dafs;
+use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::loads::moving_strip::MassModel;
+
+fn dafs(v: &Variant, model: MassModel, theta: f64, linearised: bool) -> (Dafs, f64) {
+    let case = Case {
+        model,
+        speed: Speed::Theta(theta),
+        lp_ratio: None,
+        linearised,
+    };
+    let (row, _) = run_case(v, &case, &|| false).unwrap();
+    assert_eq!(row.status, "ok", "{:?}", row.message);
+    (row.daf, row.dt_s)
+}
+
+fn main_dafs(d: &Dafs) -> [f64; 4] {
+    [
+        d.girder_u3_050,
+        d.girder_u3_075,
+        d.arch_u3_crown,
+        d.hanger_n_max,
+    ]
+    .map(|x| x.unwrap())
+}
+
+#[test]
+#[ignore = "slow study: run in release with --ignored"]
+fn linearised_option_against_the_full_tangent() {
+    // How far freezing the tangent at the prestressed state moves the DAFs (printed, and
+    // bounded: the live load is small beside the dead load, so the members' geometric
+    // nonlinearity under it is weak).
+    let v = Variant::new("paper-300", &[]).unwrap();
+    for model in [MassModel::Mfm, MassModel::Nsa] {
+        let (full, _) = dafs(&v, model, 0.38, false);
+        let (lin, _) = dafs(&v, model, 0.38, true);
+        for (name, (a, b)) in ["u3 0.50", "u3 0.75", "crown", "hanger N"]
+            .iter()
+            .zip(main_dafs(&full).iter().zip(main_dafs(&lin)))
+        {
+            println!(
+                "{} {name}: full {a:.4}, linearised {b:.4}, {:+.2} %",
+                model.name(),
+                100.0 * (b / a - 1.0)
+            );
+            assert!(
+                (b / a - 1.0).abs() < 0.02,
+                "{} {name}: {a} against {b}",
+                model.name()
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore = "slow study: run in release with --ignored"]
+fn dafs_converge_in_time_step_and_mesh() {
+    // Halving dt, or doubling every element count, changes the DAFs by less than 1 %.
+    let base = Variant::new("paper-300", &[]).unwrap();
+    for model in [MassModel::Mfm, MassModel::Nsa] {
+        let (reference, dt) = dafs(&base, model, 0.38, true);
+        let halved = Variant::new("paper-300", &[format!("run.dt={}", dt / 2.0)]).unwrap();
+        let m = &base.bridge.scenario.mesh;
+        let doubled = [
+            format!("mesh.girder_per_panel={}", 2 * m.girder_per_panel),
+            format!("mesh.arch_per_panel={}", 2 * m.arch_per_panel),
+            format!("mesh.hanger_elements={}", 2 * m.hanger_elements),
+            format!("mesh.strut_elements={}", 2 * m.strut_elements),
+        ];
+        let doubled = Variant::new("paper-300", &doubled).unwrap();
+        for (what, v) in [("dt/2", &halved), ("mesh x2", &doubled)] {
+            let (d, _) = dafs(v, model, 0.38, true);
+            for (name, (a, b)) in ["u3 0.50", "u3 0.75", "crown", "hanger N"]
+                .iter()
+                .zip(main_dafs(&reference).iter().zip(main_dafs(&d)))
+            {
+                println!(
+                    "{} {what} {name}: {a:.4} → {b:.4} ({:+.3} %)",
+                    model.name(),
+                    100.0 * (b / a - 1.0)
+                );
+                assert!(
+                    (b / a - 1.0).abs() < 0.01,
+                    "{} {what} {name}: {a} against {b}",
+                    model.name()
+                );
+            }
+        }
+    }
+}
