@@ -38,6 +38,54 @@ fn core(c: &mut Criterion) {
     c.bench_function("paper-300 12 prestressed modes", |b| {
         b.iter(|| modal::modes(black_box(&bridge), 12).unwrap())
     });
+
+    // The pieces of one generalized-α step: the effective matrix's supernodal LU and a solve.
+    let tangent = bridge.tangent().clone();
+    let mut solver = LinearSolver::new();
+    c.bench_function("paper-300 LU of the effective matrix", |b| {
+        b.iter(|| solver.lu(black_box(&tangent), "bench").unwrap())
+    });
+    let lu = solver.lu(&tangent, "bench").unwrap();
+    c.bench_function("paper-300 LU solve", |b| {
+        b.iter(|| {
+            let mut r = vec![1.0; tangent.nrows()];
+            lu.solve_in_place(black_box(&mut r));
+            r
+        })
+    });
+}
+
+fn transit(c: &mut Criterion) {
+    // One NSA passage of paper-300 at ϑ = 1.52, linearised and with the full tangent.
+    let scenario = Scenario::load("paper-300", &[]).unwrap();
+    let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap());
+    let facts = ModalFacts::of(&bridge).unwrap();
+    let speed = 1.52 * bridge.properties.as_ref().unwrap().speed_scale;
+    for linearised in [true, false] {
+        let name = if linearised {
+            "paper-300 NSA transit theta 1.52, linearised"
+        } else {
+            "paper-300 NSA transit theta 1.52, full tangent"
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let settings = TransientSettings::strip(
+                    &bridge,
+                    MassModel::Nsa.terms(),
+                    speed,
+                    1.0,
+                    linearised,
+                );
+                let mut t = Transient::new(Arc::clone(&bridge), settings, facts.rule).unwrap();
+                while !t.is_finished() {
+                    if t.step().is_err() {
+                        break;
+                    }
+                }
+                t.steps()
+            })
+        });
+    }
 }
 
 criterion_group! {
