@@ -1,5 +1,5 @@
 //! The offscreen snapshot (`tiedarch snapshot`'s pipeline) against a stored image:
-//! paper-300, NSA at ϑ = 1.52, the strip's front at midspan. Needs a wgpu adapter
+//! paper-300, NSA at ϑ = 0.38, the strip's front at midspan. Needs a wgpu adapter
 //! (lavapipe in CI: `WGPU_BACKEND=vulkan` with mesa-vulkan-drivers).
 
 mod common;
@@ -16,7 +16,7 @@ fn offscreen_snapshot_matches_the_stored_image() {
     let request = SnapshotRequest {
         scenario: Scenario::load("paper-300", &[]).expect("paper-300"),
         model: MassModel::Nsa,
-        theta: 1.52,
+        theta: 0.38,
         until: Until::Front(150.0),
         width: 640,
         height: 360,

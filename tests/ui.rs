@@ -54,16 +54,16 @@ fn start() {
 }
 
 #[test]
-fn mid_passage_nsa_1_52() {
+fn mid_passage_nsa_0_38() {
     let mut h = harness();
     let snap = h.state().solver.latest();
     assert_eq!(snap.settings.model, MassModel::Nsa);
-    assert!((snap.settings.theta - 1.52).abs() < 1e-12);
+    assert!((snap.settings.theta - 0.38).abs() < 1e-12);
     let half = 0.5 * 300.0 / snap.speed_mps;
     step_to(&mut h, half);
     let front = h.state().solver.latest().strip_front;
     assert!((front - 150.0).abs() < 2.0, "front {front}");
-    h.snapshot("mid_passage_nsa_1_52");
+    h.snapshot("mid_passage_nsa_0_38");
 }
 
 #[test]
@@ -171,4 +171,28 @@ fn a_rejected_parameter_is_blocked_with_its_reason() {
             .iter()
             .any(|c| matches!(c, Command::SetParameter { .. }))
     );
+}
+
+#[test]
+fn a_diverged_run_shows_the_banner() {
+    let mut h = harness();
+    let mut settings = h.state().settings();
+    settings.theta = 1.2;
+    h.state_mut().set_settings(settings);
+    h.state().solver.wait_for(WAIT, |s| {
+        (s.settings.theta - 1.2).abs() < 1e-12 && s.status == RunStatus::Paused
+    });
+    // λc² beyond the critical compression: the moving-mass transient blows up.
+    h.state_mut().solver.send(Command::Step(2000));
+    let snap = h.state().solver.wait_for(WAIT, |s| {
+        matches!(s.status, RunStatus::Diverged { .. } | RunStatus::Finished)
+    });
+    assert!(
+        matches!(snap.status, RunStatus::Diverged { .. }),
+        "{:?}",
+        snap.status
+    );
+    h.run_steps(3);
+    h.get_by_label_contains("The run diverged at t =");
+    h.snapshot("diverged");
 }

@@ -32,7 +32,7 @@ pub struct AppOptions {
 }
 
 impl AppOptions {
-    /// paper-300, NSA at ϑ = 1.52, playing.
+    /// paper-300, NSA at ϑ = 0.38 (near the fundamental's resonance), playing.
     pub fn paper_300() -> Result<Self, crate::error::InputError> {
         Ok(Self {
             scenario: Scenario::load("paper-300", &[])?,
@@ -203,7 +203,7 @@ impl TiedArchApp {
         if std::env::var_os("TIEDARCH_SWEEP_ON_START").is_some() {
             // Measurement hook (docs/visualiser.md): a background sweep from the first frame.
             solver.send(solver::Command::Sweep {
-                thetas: (1..=30).map(|k| 0.1 * f64::from(k)).collect(),
+                thetas: (1..=10).map(|k| 0.1 * f64::from(k)).collect(),
                 models: vec![
                     model_choice::MassModel::Mfm,
                     model_choice::MassModel::Sa,

@@ -2,7 +2,7 @@
 //! against the key table before they are sent), speed, mass model and its terms, playback.
 
 use super::TiedArchApp;
-use super::model_choice::{MassModel, TERM_INFO};
+use super::model_choice::{MassModel, TERM_INFO, label};
 use super::solver::{Command, RunStatus, Snapshot};
 use crate::render::camera::ViewPreset;
 use crate::render::geometry::Quantity;
@@ -114,17 +114,25 @@ pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
         };
         ui.label(format!(
             "{} θ = {:.2}: {status}; t = {:.2} / {:.2} s, front at {:.1} m",
-            snap.settings.model.name(),
+            label(snap.settings.model),
             snap.settings.theta,
             snap.time,
             snap.end_time,
             snap.strip_front
         ));
         ui.separator();
-        ui.label(format!(
-            "ui {:.1} ms (max {:.1}), frame interval {:.0} ms, solver {:.0} steps/s",
-            app.stats.mean_ms, app.stats.max_ms, app.stats.mean_interval_ms, snap.steps_per_second
-        ));
+        if app.deterministic {
+            // Snapshot tests: no wall-clock readouts.
+            ui.label("timings hidden (deterministic mode)");
+        } else {
+            ui.label(format!(
+                "ui {:.1} ms (max {:.1}), frame interval {:.0} ms, solver {:.0} steps/s",
+                app.stats.mean_ms,
+                app.stats.max_ms,
+                app.stats.mean_interval_ms,
+                snap.steps_per_second
+            ));
+        }
         if let Some(s) = snap.sweep {
             ui.separator();
             ui.label(format!("sweep {}/{}", s.done, s.total));
@@ -235,7 +243,7 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     ui.horizontal(|ui| {
         for m in MassModel::ALL {
             if ui
-                .selectable_label(settings.model == m && settings.terms == m.terms(), m.name())
+                .selectable_label(settings.model == m && settings.terms == m.terms(), label(m))
                 .clicked()
             {
                 settings.model = m;
@@ -249,6 +257,10 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             ui.small(info.explanation);
         });
     }
+    ui.checkbox(
+        &mut settings.linearised,
+        "linearised tangent (fast; off: full tangent with Newton)",
+    );
     app.set_settings(settings);
     ui.add_space(6.0);
     ui.heading("Playback");

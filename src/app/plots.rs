@@ -2,7 +2,7 @@
 //! its quasi-static reference and the running DAF, the DAF-versus-ϑ curve with a sweep
 //! button, the amplitude spectrum with the natural frequencies, and the mode viewer.
 
-use super::model_choice::MassModel;
+use super::model_choice::{self, MassModel, label};
 use super::solver::{Command, History, Snapshot};
 use super::{PlotTab, Response, TiedArchApp};
 use crate::analyses::spectrum::amplitude_spectrum;
@@ -10,7 +10,7 @@ use eframe::egui;
 use egui_plot::{Legend, Line, LineStyle, Plot, Points, VLine};
 
 fn colour(m: MassModel) -> egui::Color32 {
-    let c = m.colour();
+    let c = model_choice::colour(m);
     egui::Color32::from_rgb(
         (c[0] * 255.0) as u8,
         (c[1] * 255.0) as u8,
@@ -101,7 +101,7 @@ fn history_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
                     Line::new(
                         format!(
                             "{} θ={:.2}",
-                            snap.settings.model.name(),
+                            label(snap.settings.model),
                             snap.settings.theta
                         ),
                         run,
@@ -134,18 +134,15 @@ fn history_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
 fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     ui.horizontal(|ui| {
         let running = snap.sweep.is_some();
-        let transient = !snap.engine.starts_with("quasi-static");
-        let sweep = ui.add_enabled(transient && !running, egui::Button::new("Sweep θ (MFM, SA, NSA)"));
+        let sweep = ui.add_enabled(!running, egui::Button::new("Sweep θ (MFM, SA, NSA)"));
         if sweep.clicked() {
-            let thetas: Vec<f64> = (1..=30).map(|k| 0.1 * k as f64).collect();
+            let thetas: Vec<f64> = (1..=10).map(|k| 0.1 * f64::from(k)).collect();
             app.solver.send(Command::Sweep {
                 thetas,
                 models: vec![MassModel::Mfm, MassModel::Sa, MassModel::Nsa],
             });
         }
-        if !transient {
-            ui.small("The sweep needs the transient solver, which is not merged yet: a quasi-static passage has DAF 1 by definition.");
-        }
+        ui.small("Whole passages at θ = 0.1 … 1.0; beyond θ ≈ 0.7 the moving-mass models diverge (λc² exceeds the critical compression) and leave no point.");
         if let Some(s) = snap.sweep {
             ui.label(format!("sweep running: {}/{} passages", s.done, s.total));
         }
@@ -168,9 +165,9 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 if pts.is_empty() {
                     continue;
                 }
-                p.line(Line::new(m.name(), pts.clone()).color(colour(m)));
+                p.line(Line::new(label(m), pts.clone()).color(colour(m)));
                 p.points(
-                    Points::new(format!("{} runs", m.name()), pts)
+                    Points::new(format!("{} runs", label(m)), pts)
                         .color(colour(m))
                         .radius(3.0),
                 );

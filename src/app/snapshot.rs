@@ -70,6 +70,7 @@ pub fn render(request: &SnapshotRequest) -> Result<image::RgbaImage, String> {
         model: request.model,
         terms: request.model.terms(),
         theta: request.theta,
+        linearised: true,
     };
     let snap = solver::run_headless(request.scenario.clone(), settings, request.until)?;
     let (vertices, view_proj) =

@@ -3,26 +3,34 @@
 //! was handed (the UI passes `ctx.request_repaint`, so this module never names egui). The
 //! UI never waits on it: it reads the latest snapshot and sends commands.
 //!
-//! The run it drives is the strip's passage at the chosen speed. Until the transient
-//! solver (`tiedarch::solvers::transient`) is merged, the passage is the quasi-static
-//! one: at every step the strip's load is solved on the prestressed dead-load tangent
-//! (a linear increment about the dead state), which is also the reference that DAFs are
-//! taken against.
+//! The run it drives is the strip's passage at the chosen speed: the generalized-α
+//! transient (`tiedarch::solvers::transient`), on the tangent frozen at the prestressed
+//! state by default (one linear solve per step) or with the full tangent. The DAFs are
+//! taken against the quasi-static passage of the same strip on the same times, computed
+//! once per run.
 
-use super::model_choice::{MassModel, Terms};
-use crate::analyses::modal::{self, Mode};
+use crate::analyses::dynamic_amplification::quasi_static;
+use crate::analyses::modal::Mode;
+use crate::analyses::passage::ModalFacts;
 use crate::analyses::prestressed::PrestressedBridge;
-use crate::analyses::static_live;
+use crate::analyses::responses::Sample;
+use crate::analyses::sweep::{Case, Speed, Variant, run_case};
 use crate::error::{Error, SolverError};
+use crate::loads::moving_strip::{MassModel, Terms};
 use crate::scenario::Scenario;
+use crate::solvers::transient::{StepOutcome, Transient, TransientSettings};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// Playback rate at start, simulated s per wall s: paper-300's passage at θ = 1.52 takes
-/// about 1.3 s, so it is shown ten times slower.
-pub const DEFAULT_PLAYBACK_RATE: f64 = 0.1;
+/// Playback rate at start, simulated s per wall s: paper-300's passage at θ = 0.38 takes
+/// about 5 s, so it is shown at a quarter of real time.
+pub const DEFAULT_PLAYBACK_RATE: f64 = 0.25;
+
+/// ϑ at start: near the fundamental's resonance (α ≈ 0.6). With eq. 13's speed scale the
+/// moving-mass models become unstable beyond ϑ ≈ 0.7 (λc² exceeds the critical compression).
+pub const DEFAULT_THETA: f64 = 0.38;
 
 /// Number of modes computed for the mode viewer and the spectrum lines.
 pub const MODE_COUNT: usize = 12;
@@ -36,6 +44,8 @@ pub struct RunSettings {
     pub terms: Terms,
     /// Speed parameter ϑ (paper eq. 13).
     pub theta: f64,
+    /// Freeze the tangent at the prestressed state (fast); false: the full tangent.
+    pub linearised: bool,
 }
 
 impl Default for RunSettings {
@@ -43,7 +53,8 @@ impl Default for RunSettings {
         Self {
             model: MassModel::Nsa,
             terms: MassModel::Nsa.terms(),
-            theta: 1.52,
+            theta: DEFAULT_THETA,
+            linearised: true,
         }
     }
 }
@@ -230,7 +241,8 @@ impl Snapshot {
     }
 }
 
-const ENGINE: &str = "quasi-static passage (the transient solver is not merged yet)";
+const ENGINE: &str = "generalized-α transient, linearised tangent";
+const ENGINE_FULL: &str = "generalized-α transient, full tangent";
 
 /// The handle the UI keeps: a command sender and the latest snapshot.
 pub struct SolverHandle {
@@ -319,148 +331,136 @@ impl Drop for SolverHandle {
     }
 }
 
-/// A passage of the strip over the bridge, advanced one step at a time.
+/// A passage of the strip over the bridge: the generalized-α transient, advanced one step
+/// at a time, with its quasi-static reference computed once at the start.
 struct Passage {
     bridge: Arc<PrestressedBridge>,
+    transient: Transient,
     speed: f64,
-    p: f64,
     strip_length: f64,
-    eccentricity: f64,
-    dt: f64,
-    end_time: f64,
-    time: f64,
-    q: Vec<f64>,
     history: History,
-    crown: Vec<usize>,
+    reference: Arc<History>,
     hanger_dn_max: Vec<f64>,
+    hanger_ref_max: Vec<f64>,
+}
+
+fn history_of(samples: &[Sample]) -> History {
+    let mut h = History::default();
+    for s in samples {
+        push_sample(&mut h, s);
+    }
+    h
+}
+
+fn push_sample(h: &mut History, s: &Sample) {
+    h.t.push(s.time);
+    h.front.push(s.front);
+    h.girder_u3_050.push(s.girder_u3_050);
+    h.girder_u3_075.push(s.girder_u3_075);
+    h.girder_acc_050.push(s.girder_a3_050);
+    h.girder_acc_075.push(s.girder_a3_075);
+    h.crown_u3.push(s.arch_u3_crown);
 }
 
 impl Passage {
-    fn new(bridge: Arc<PrestressedBridge>, settings: &RunSettings) -> Self {
+    fn new(
+        bridge: Arc<PrestressedBridge>,
+        facts: &ModalFacts,
+        settings: &RunSettings,
+    ) -> Result<Self, Error> {
         let s = &bridge.scenario;
-        let span = bridge.model.span;
         let scale = bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
         let speed = (settings.theta * scale).max(1e-3);
-        let p = bridge
-            .properties
-            .as_ref()
-            .map_or(s.load.p, |pr| pr.live_load);
-        let strip_length = s.load.lp_ratio * span;
-        let travel = span + strip_length;
-        let dt = s.run.dt.unwrap_or(travel / speed / 600.0);
-        let crown = bridge.model.crown_nodes();
-        let n = bridge.model.n_equations;
-        let hangers = bridge.model.hangers.len();
-        let mut passage = Self {
+        let lp_ratio = s.load.lp_ratio;
+        let strip_length = lp_ratio * bridge.model.span;
+        let ts = TransientSettings::strip(
+            &bridge,
+            settings.terms,
             speed,
-            p,
-            strip_length,
-            eccentricity: s.load.eccentricity,
-            dt,
-            end_time: travel / speed,
-            time: 0.0,
-            q: vec![0.0; n],
-            history: History::default(),
-            crown,
-            hanger_dn_max: vec![0.0; hangers],
-            bridge,
-        };
-        passage.record();
-        passage
-    }
-
-    fn front(&self) -> f64 {
-        self.speed * self.time
-    }
-
-    fn record(&mut self) {
-        let m = &self.bridge.model;
-        let h = &mut self.history;
-        h.t.push(self.time);
-        h.front.push(self.speed * self.time);
-        h.girder_u3_050.push(m.girder_u3_at(&self.q, 0.5 * m.span));
-        h.girder_u3_075.push(m.girder_u3_at(&self.q, 0.75 * m.span));
-        let crown = if self.crown.is_empty() {
-            0.0
-        } else {
-            self.crown
-                .iter()
-                .map(|&c| m.node_displacement(&self.q, c)[2])
-                .sum::<f64>()
-                / self.crown.len() as f64
-        };
-        h.crown_u3.push(crown);
-        for (series, acc) in [
-            (&h.girder_u3_050, &mut h.girder_acc_050),
-            (&h.girder_u3_075, &mut h.girder_acc_075),
-        ] {
-            let k = series.len();
-            acc.push(if k >= 3 {
-                (series[k - 1] - 2.0 * series[k - 2] + series[k - 3]) / (self.dt * self.dt)
-            } else {
-                0.0
-            });
-        }
-    }
-
-    /// One step: the strip's load at the new time solved on the dead-load tangent.
-    fn step(&mut self) -> Result<bool, SolverError> {
-        if self.time >= self.end_time - 1e-12 {
-            return Ok(false);
-        }
-        self.time = (self.time + self.dt).min(self.end_time);
-        let front = self.front();
-        let model = &self.bridge.model;
-        let loads = static_live::strip_element_loads(
-            model,
-            self.p,
-            front - self.strip_length,
-            front,
-            self.eccentricity,
+            lp_ratio,
+            settings.linearised,
         );
-        let mut rhs = static_live::assemble_element_loads(model, &loads);
-        self.bridge
-            .dead
-            .solution
-            .factorization
-            .solve_in_place(&mut rhs);
-        if let Some(bad) = rhs.iter().position(|v| !v.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("quasi-static step at t = {:.3} s", self.time),
-                detail: format!("equation {bad}"),
-            });
+        let load = ts.load.clone();
+        let transient = Transient::new(Arc::clone(&bridge), ts, facts.rule)?;
+        // The reference on the transient's own time grid, once per run.
+        let (dt, end) = (transient.dt(), transient.end_time());
+        let n = (end / dt - 1e-9).ceil().max(0.0) as usize;
+        let times: Vec<f64> = (0..=n).map(|k| (k as f64 * dt).min(end)).collect();
+        let reference = quasi_static(&bridge, &load, &times, true)?;
+        let dead = &bridge.dead.hanger_forces;
+        let mut hanger_ref_max = vec![0.0f64; dead.len()];
+        for sample in &reference {
+            for ((m, n), d) in hanger_ref_max.iter_mut().zip(&sample.hanger_n).zip(dead) {
+                *m = m.max((n - d).abs());
+            }
         }
-        self.q = rhs;
-        self.record();
-        Ok(true)
+        let history = history_of(transient.history());
+        Ok(Self {
+            hanger_dn_max: vec![0.0; dead.len()],
+            hanger_ref_max,
+            reference: Arc::new(history_of(&reference)),
+            history,
+            speed,
+            strip_length,
+            transient,
+            bridge,
+        })
+    }
+
+    fn time(&self) -> f64 {
+        self.transient.time()
+    }
+
+    fn dt(&self) -> f64 {
+        self.transient.dt()
+    }
+
+    fn end_time(&self) -> f64 {
+        self.transient.end_time()
+    }
+
+    /// One step; false once the observation period is over.
+    fn step(&mut self) -> Result<bool, SolverError> {
+        match self.transient.step()? {
+            StepOutcome::Finished => Ok(false),
+            StepOutcome::Advanced { .. } => {
+                if let Some(s) = self.transient.history().last() {
+                    push_sample(&mut self.history, s);
+                    let dead = &self.bridge.dead.hanger_forces;
+                    for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
+                        let dn = (n - d).abs();
+                        if dn.is_finite() {
+                            *m = m.max(dn);
+                        }
+                    }
+                }
+                Ok(true)
+            }
+        }
     }
 
     fn finished(&self) -> bool {
-        self.time >= self.end_time - 1e-12
+        self.transient.is_finished()
     }
 
     /// Axial forces in the total state, and the hangers' running DAFs.
-    fn forces(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    fn forces(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let b = &self.bridge;
         let total: Vec<f64> = b
             .dead
             .solution
             .q
             .iter()
-            .zip(&self.q)
+            .zip(self.transient.displacement())
             .map(|(d, q)| d + q)
             .collect();
         let state = b.assembler.state(&b.model, &total, &b.dead.prestress);
-        for (hanger, dn) in self.hanger_dn_max.iter_mut().enumerate() {
-            if let Some(&e) = b.model.hangers[hanger].elements.first() {
-                let d = (state.cable_axial[e] - b.dead.hanger_forces[hanger]).abs();
-                if d.is_finite() {
-                    *dn = dn.max(d);
-                }
-            }
-        }
-        // With the quasi-static passage the dynamic and the reference maxima coincide.
-        let daf = self.hanger_dn_max.iter().map(|_| 1.0).collect();
+        let daf = self
+            .hanger_dn_max
+            .iter()
+            .zip(&self.hanger_ref_max)
+            .map(|(d, r)| if *r > 0.0 { d / r } else { 0.0 })
+            .collect();
         (state.beam_axial, state.cable_axial, daf)
     }
 }
@@ -473,6 +473,7 @@ struct Worker {
     settings: RunSettings,
     scenario: Option<Scenario>,
     run: Option<Passage>,
+    facts: Option<ModalFacts>,
     playing: bool,
     pending_steps: usize,
     rate: f64,
@@ -495,6 +496,7 @@ impl Worker {
             settings,
             scenario: None,
             run: None,
+            facts: None,
             playing: false,
             pending_steps: 0,
             rate: DEFAULT_PLAYBACK_RATE,
@@ -509,14 +511,16 @@ impl Worker {
         self.snapshot.status = RunStatus::Building;
         self.publish(true);
         let built = PrestressedBridge::new(&scenario).and_then(|b| {
-            let modes = modal::modes(&b, MODE_COUNT)?;
-            Ok::<_, Error>((b, modes))
+            let facts = ModalFacts::of(&b)?;
+            Ok::<_, Error>((b, facts))
         });
         match built {
-            Ok((bridge, modes)) => {
+            Ok((bridge, facts)) => {
                 let bridge = Arc::new(bridge);
                 self.snapshot.bridge = Some(Arc::clone(&bridge));
-                self.snapshot.modes = Arc::new(modes);
+                self.snapshot.modes =
+                    Arc::new(facts.modes.iter().take(MODE_COUNT).cloned().collect());
+                self.facts = Some(facts);
                 self.snapshot.bridge_generation += 1;
                 self.snapshot.daf_curve = Arc::new(Vec::new());
                 self.scenario = Some(scenario);
@@ -533,13 +537,29 @@ impl Worker {
         let Some(bridge) = self.snapshot.bridge.clone() else {
             return;
         };
-        let mut run = Passage::new(bridge, &self.settings);
-        let (beam_axial, cable_axial, daf) = run.forces();
-        self.snapshot.beam_axial = Arc::new(beam_axial);
-        self.snapshot.cable_axial = Arc::new(cable_axial);
-        self.snapshot.hanger_daf = Arc::new(daf);
-        self.run = Some(run);
-        self.snapshot.status = RunStatus::Paused;
+        let Some(facts) = self.facts.as_ref() else {
+            return;
+        };
+        self.snapshot.engine = if self.settings.linearised {
+            ENGINE
+        } else {
+            ENGINE_FULL
+        };
+        match Passage::new(bridge, facts, &self.settings) {
+            Ok(run) => {
+                let (beam_axial, cable_axial, daf) = run.forces();
+                self.snapshot.beam_axial = Arc::new(beam_axial);
+                self.snapshot.cable_axial = Arc::new(cable_axial);
+                self.snapshot.hanger_daf = Arc::new(daf);
+                self.run = Some(run);
+                self.snapshot.status = RunStatus::Paused;
+            }
+            Err(e) => {
+                self.run = None;
+                self.playing = false;
+                self.snapshot.status = RunStatus::Rejected(e.to_string());
+            }
+        }
     }
 
     fn handle(&mut self, command: Command) -> bool {
@@ -642,7 +662,7 @@ impl Worker {
                 let now = Instant::now();
                 sim_debt += now.duration_since(clock).as_secs_f64() * self.rate;
                 clock = now;
-                let dt = self.run.as_ref().map_or(1.0, |r| r.dt);
+                let dt = self.run.as_ref().map_or(1.0, Passage::dt);
                 // At most 20 ms of stepping before looking at the commands again.
                 let budget = Instant::now();
                 let mut n = 0;
@@ -684,8 +704,12 @@ impl Worker {
                 }
                 Err(e) => {
                     self.playing = false;
+                    let time = match &e {
+                        SolverError::Diverged { time, .. } => *time,
+                        _ => run.time(),
+                    };
                     self.snapshot.status = RunStatus::Diverged {
-                        time: run.time,
+                        time,
                         cause: e.to_string(),
                     };
                     return;
@@ -708,7 +732,7 @@ impl Worker {
     /// Adds the finished run's point to the DAF curve.
     fn finish_run(&mut self) {
         if let Some(run) = &self.run {
-            let daf = daf_of(&run.history, &run.history);
+            let daf = daf_of(&run.history, &run.reference);
             self.push_point(self.settings.model, self.settings.theta, daf);
         }
     }
@@ -732,21 +756,26 @@ impl Worker {
         let Some(bridge) = self.snapshot.bridge.clone() else {
             return;
         };
-        let settings = RunSettings {
-            model,
-            terms: model.terms(),
-            theta,
+        let Some(facts) = self.facts.clone() else {
+            return;
         };
-        let mut run = Passage::new(bridge, &settings);
-        loop {
-            match run.step() {
-                Ok(true) => self.steps_since_publish += 1,
-                Ok(false) => break,
-                Err(_) => return,
+        let variant = Variant {
+            sets: Vec::new(),
+            bridge,
+            facts,
+        };
+        let case = Case {
+            model,
+            speed: Speed::Theta(theta),
+            lp_ratio: None,
+            linearised: self.settings.linearised,
+        };
+        if let Ok((row, result)) = run_case(&variant, &case, &|| false) {
+            self.steps_since_publish += result.steps;
+            if let Some(daf) = row.daf.girder_u3_050 {
+                self.push_point(model, theta, daf);
             }
         }
-        let daf = daf_of(&run.history, &run.history);
-        self.push_point(model, theta, daf);
     }
 
     fn publish(&mut self, force: bool) {
@@ -768,7 +797,7 @@ impl Worker {
             done: self.sweep_total - self.sweep.len(),
             total: self.sweep_total,
         });
-        if let Some(run) = self.run.as_mut() {
+        if let Some(run) = self.run.as_ref() {
             let (beam_axial, cable_axial, daf) = run.forces();
             let s = &mut self.snapshot;
             s.beam_axial = Arc::new(beam_axial);
@@ -780,14 +809,14 @@ impl Worker {
                 .properties
                 .as_ref()
                 .map_or(1.0, |p| p.speed_scale);
-            s.time = run.time;
-            s.end_time = run.end_time;
-            s.dt = run.dt;
-            s.strip_front = run.front();
+            s.time = run.time();
+            s.end_time = run.end_time();
+            s.dt = run.dt();
+            s.strip_front = run.transient.strip_front();
             s.strip_length = run.strip_length;
-            s.displacement = Arc::new(run.q.clone());
+            s.displacement = Arc::new(run.transient.displacement().to_vec());
             s.history = Arc::new(run.history.clone());
-            s.reference = Arc::clone(&s.history);
+            s.reference = Arc::clone(&run.reference);
         }
         let s = &mut self.snapshot;
         s.serial += 1;
@@ -835,7 +864,10 @@ pub fn run_headless(
     if let RunStatus::Rejected(why) = &worker.snapshot.status {
         return Err(why.clone());
     }
-    let (dt, speed) = worker.run.as_ref().map_or((1.0, 1.0), |r| (r.dt, r.speed));
+    let (dt, speed) = worker
+        .run
+        .as_ref()
+        .map_or((1.0, 1.0), |r| (r.dt(), r.speed));
     let time = match until {
         Until::Time(t) => t,
         Until::Front(x) => x / speed,
