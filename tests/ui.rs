@@ -42,7 +42,8 @@ fn step_to(h: &mut Harness<'static, TiedArchApp>, t: f64) {
     let steps = (t / dt).round() as usize;
     h.state_mut().solver.send(Command::Step(steps));
     h.state().solver.wait_for(WAIT, |s| {
-        s.history.t.len() > steps && s.status != RunStatus::Playing
+        let ended = matches!(s.status, RunStatus::Finished | RunStatus::Diverged { .. });
+        (s.history.t.len() > steps || ended) && s.status != RunStatus::Playing
     });
     h.run_steps(3);
 }
@@ -194,5 +195,6 @@ fn a_diverged_run_shows_the_banner() {
     );
     h.run_steps(3);
     h.get_by_label_contains("The run diverged at t =");
+    h.get_by_label_contains("Showing the last good state");
     h.snapshot("diverged");
 }

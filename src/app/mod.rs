@@ -377,12 +377,10 @@ impl eframe::App for TiedArchApp {
         let gpu = self.gpu;
         egui::CentralPanel::default().show(ui, |ui| {
             panels::view_toolbar_ui(ui, self);
-            if let solver::RunStatus::Diverged { time, cause } = &snap.status {
+            if let solver::RunStatus::Diverged { cause, .. } = &snap.status {
                 panels::banner(
                     ui,
-                    &format!(
-                        "The run diverged at t = {time:.3} s: {cause}. Showing the last good state."
-                    ),
+                    &format!("The run {cause}. Showing the last good state."),
                 );
             }
             if let solver::RunStatus::Rejected(why) = &snap.status {
