@@ -18,7 +18,7 @@ fn colour(m: MassModel) -> egui::Color32 {
     )
 }
 
-fn series<'a>(h: &'a History, r: Response) -> &'a [f64] {
+fn series(h: &History, r: Response) -> &[f64] {
     match r {
         Response::GirderMid => &h.girder_u3_050,
         Response::GirderThreeQuarter => &h.girder_u3_075,
