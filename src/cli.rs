@@ -115,6 +115,9 @@ enum Command {
         /// Write the time histories to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         history: Option<std::path::PathBuf>,
+        /// Write the DAF of every girder and rib element and every hanger to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        distributions: Option<std::path::PathBuf>,
     },
     /// Many passages in parallel: every combination of models, speeds, strip lengths and
     /// `--set key=v1,v2` values; one row per case.
@@ -269,6 +272,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             lp_ratio,
             linearised,
             history,
+            distributions,
         } => {
             let model = parse_model(&model)?;
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
@@ -281,6 +285,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             let (row, result) = sweep::run_case(&variant, &case, &|| false)?;
             if let Some(path) = history {
                 write_history(&path, &result.history, &result.reference)?;
+            }
+            if let (Some(path), Some(d)) = (distributions, &result.distributions) {
+                write_distributions(&path, &variant, d)?;
             }
             if scenario.json {
                 print_json(&row);
@@ -579,6 +586,52 @@ fn write_history(
     std::fs::write(path, text).map_err(|e| {
         InputError::invalid(
             "--history",
+            path.display(),
+            format!("a writable path ({e})"),
+        )
+        .into()
+    })
+}
+
+fn write_distributions(
+    path: &std::path::Path,
+    variant: &Variant,
+    d: &tiedarch::analyses::dynamic_amplification::Distributions,
+) -> Result<(), Error> {
+    let o = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
+    let mut text = String::from("member,index,x1_m,daf_m2,daf_n,daf_n_total\n");
+    for (i, x) in d.girder_x.iter().enumerate() {
+        text.push_str(&format!(
+            "girder,{i},{x:.4},{},{},\n",
+            o(&d.girder_m2[i]),
+            o(&d.girder_n[i])
+        ));
+    }
+    let per_rib = d.rib_x.len() / 2;
+    for (i, x) in d.rib_x.iter().enumerate() {
+        let rib = if i < per_rib { "rib-" } else { "rib+" };
+        text.push_str(&format!(
+            "{rib},{},{x:.4},{},{},\n",
+            i % per_rib.max(1),
+            o(&d.rib_m2[i]),
+            o(&d.rib_n[i])
+        ));
+    }
+    let hangers = &variant.bridge.model.hangers;
+    let per_plane = hangers.len() / 2;
+    for (i, h) in hangers.iter().enumerate() {
+        let plane = if h.plane == 0 { "hanger-" } else { "hanger+" };
+        text.push_str(&format!(
+            "{plane},{},{:.4},,{},{}\n",
+            i % per_plane.max(1),
+            h.x1,
+            o(&d.hanger_dn[i]),
+            o(&d.hanger_n[i])
+        ));
+    }
+    std::fs::write(path, text).map_err(|e| {
+        InputError::invalid(
+            "--distributions",
             path.display(),
             format!("a writable path ({e})"),
         )

@@ -231,3 +231,31 @@ fn energy_is_conserved_in_free_vibration_without_dissipation() {
     assert!(energies.len() > 100 && hi > 0.0);
     assert!((hi - lo) / hi < 1e-3, "energy drifts by {}", (hi - lo) / hi);
 }
+
+#[test]
+fn long_strip_beyond_the_centripetal_buckling_speed_is_reported() {
+    // With the whole span loaded, the centripetal term λc² ∂²w/∂X1² acts as a compressive
+    // force λc²: the frozen girder buckles at c_E = sqrt(π²EI / (λL²)) (spec "Stability at
+    // high speed"). A strip four spans long keeps the span loaded: below c_E the passage
+    // stays bounded, above it the growth is detected and reported, not drawn.
+    let v = beam(&["load.lp_ratio=4"]);
+    let b = &v.bridge.scenario.beam;
+    let lambda = v.bridge.scenario.load.p / v.bridge.scenario.steel.gravity;
+    let c_e = std::f64::consts::PI * (b.ei / (lambda * b.span * b.span)).sqrt();
+    let passage = |factor: f64| {
+        let case = Case {
+            model: MassModel::NsaC,
+            speed: Speed::MetresPerSecond(factor * c_e),
+            lp_ratio: None,
+            linearised: true,
+        };
+        run_case(&v, &case, &|| false).unwrap().0
+    };
+    let below = passage(0.7);
+    assert_eq!(below.status, "ok", "{:?}", below.message);
+    let above = passage(1.3);
+    assert_eq!(above.status, "diverged");
+    let message = above.message.unwrap();
+    println!("c_E = {c_e:.1} m/s; at 1.3 c_E: {message}");
+    assert!(message.contains("centripetal"), "{message}");
+}

@@ -2,7 +2,7 @@
 //! variant of a scenario (its `--set` overrides); a sweep is many cases, run in parallel.
 
 use super::dynamic_amplification::Dafs;
-use super::passage::{self, ModalFacts, PassageResult};
+use super::passage::{self, ModalFacts, PassageResult, Peak};
 use super::prestressed::PrestressedBridge;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
@@ -127,6 +127,8 @@ pub struct Row {
     pub alpha: f64,
     /// Peaks of the spectrum of the acceleration at X1/L = 0.75, Hz.
     pub peak_frequencies_hz: Vec<f64>,
+    /// The same peaks with their amplitudes and the modes they match.
+    pub peaks: Vec<Peak>,
     /// "ok" or "diverged".
     pub status: &'static str,
     /// Why it diverged.
@@ -188,6 +190,7 @@ pub fn run_case(
         daf: result.dafs.clone().unwrap_or_default(),
         alpha: variant.facts.alpha(speed, variant.bridge.model.span),
         peak_frequencies_hz: result.peaks.iter().map(|p| p.frequency_hz).collect(),
+        peaks: result.peaks.clone(),
         status: if result.diverged.is_some() {
             "diverged"
         } else {
