@@ -56,35 +56,40 @@ fn core(c: &mut Criterion) {
 }
 
 fn transit(c: &mut Criterion) {
-    // One NSA passage of paper-300 at ϑ = 1.52, linearised and with the full tangent.
+    // Whole passages of paper-300: MFM at ϑ = 1.52 (the speed; NSA diverges there on
+    // eq. 13's literal speed scale) and NSA at ϑ = 0.38, linearised and with the full tangent.
     let scenario = Scenario::load("paper-300", &[]).unwrap();
     let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap());
     let facts = ModalFacts::of(&bridge).unwrap();
-    let speed = 1.52 * bridge.properties.as_ref().unwrap().speed_scale;
-    for linearised in [true, false] {
-        let name = if linearised {
-            "paper-300 NSA transit theta 1.52, linearised"
-        } else {
-            "paper-300 NSA transit theta 1.52, full tangent"
-        };
-        c.bench_function(name, |b| {
-            b.iter(|| {
-                let settings = TransientSettings::strip(
-                    &bridge,
-                    MassModel::Nsa.terms(),
-                    speed,
-                    1.0,
-                    linearised,
-                );
-                let mut t = Transient::new(Arc::clone(&bridge), settings, facts.rule).unwrap();
-                while !t.is_finished() {
-                    if t.step().is_err() {
-                        break;
-                    }
+    let scale = bridge.properties.as_ref().unwrap().speed_scale;
+    for (model, theta) in [(MassModel::Mfm, 1.52), (MassModel::Nsa, 0.38)] {
+        for linearised in [true, false] {
+            let name = format!(
+                "paper-300 {} transit theta {theta}, {}",
+                model.name(),
+                if linearised {
+                    "linearised"
+                } else {
+                    "full tangent"
                 }
-                t.steps()
-            })
-        });
+            );
+            c.bench_function(&name, |b| {
+                b.iter(|| {
+                    let settings = TransientSettings::strip(
+                        &bridge,
+                        model.terms(),
+                        theta * scale,
+                        1.0,
+                        linearised,
+                    );
+                    let mut t = Transient::new(Arc::clone(&bridge), settings, facts.rule).unwrap();
+                    while !t.is_finished() {
+                        t.step().unwrap();
+                    }
+                    t.steps()
+                })
+            });
+        }
     }
 }
 

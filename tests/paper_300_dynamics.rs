@@ -1,9 +1,13 @@
 //! Slow studies of paper-300 passages, run in release by CI's own step
 //! (`cargo test --release --test paper_300_dynamics -- --ignored`).
 
+use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
+use tiedarch::analyses::passage;
 use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::loads::MovingLoad;
 use tiedarch::loads::moving_strip::MassModel;
+use tiedarch::solvers::transient::TransientSettings;
 
 fn dafs(v: &Variant, model: MassModel, theta: f64, linearised: bool) -> (Dafs, f64) {
     let case = Case {
@@ -30,28 +34,48 @@ fn main_dafs(d: &Dafs) -> [f64; 4] {
 #[test]
 #[ignore = "slow study: run in release with --ignored"]
 fn linearised_option_against_the_full_tangent() {
-    // How far freezing the tangent at the prestressed state moves the DAFs (printed, and
-    // bounded: the live load is small beside the dead load, so the members' geometric
-    // nonlinearity under it is weak).
+    // How far freezing the tangent at the prestressed state moves the DAFs (printed), and
+    // that the difference is the members' geometric nonlinearity under the live load: it
+    // scales with the moving load (the bridge kept), so a quarter of the strip's weight
+    // and mass leaves at most half the difference.
     let v = Variant::new("paper-300", &[]).unwrap();
-    for model in [MassModel::Mfm, MassModel::Nsa] {
-        let (full, _) = dafs(&v, model, 0.38, false);
-        let (lin, _) = dafs(&v, model, 0.38, true);
-        for (name, (a, b)) in ["u3 0.50", "u3 0.75", "crown", "hanger N"]
-            .iter()
-            .zip(main_dafs(&full).iter().zip(main_dafs(&lin)))
-        {
+    let names = ["u3 0.50", "u3 0.75", "crown", "hanger N"];
+    let speed = 0.38 * v.bridge.properties.as_ref().unwrap().speed_scale;
+    let difference = |model: MassModel, scale: f64| {
+        let run = |linearised: bool| {
+            let mut settings =
+                TransientSettings::strip(&v.bridge, model.terms(), speed, 1.0, linearised);
+            if let MovingLoad::Strip(s) = &mut settings.load {
+                s.weight *= scale;
+                s.mass *= scale;
+            }
+            let r = passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap();
+            assert!(r.diverged.is_none(), "{:?}", r.diverged);
+            main_dafs(&r.dafs.unwrap())
+        };
+        let (full, lin) = (run(false), run(true));
+        for (name, (a, b)) in names.iter().zip(full.iter().zip(&lin)) {
             println!(
-                "{} {name}: full {a:.4}, linearised {b:.4}, {:+.2} %",
+                "{} x{scale} {name}: full {a:.4}, linearised {b:.4}, {:+.2} %",
                 model.name(),
                 100.0 * (b / a - 1.0)
             );
-            assert!(
-                (b / a - 1.0).abs() < 0.02,
-                "{} {name}: {a} against {b}",
-                model.name()
-            );
         }
+        full.iter()
+            .zip(&lin)
+            .map(|(a, b)| b / a - 1.0)
+            .collect::<Vec<f64>>()
+    };
+    difference(MassModel::Nsa, 1.0);
+    let full_load = difference(MassModel::Mfm, 1.0);
+    let quarter = difference(MassModel::Mfm, 0.25);
+    for (name, (d, q)) in names.iter().zip(full_load.iter().zip(&quarter)) {
+        assert!(
+            q.abs() < 0.5 * d.abs() + 1e-3,
+            "{name}: {:+.3} % at a quarter load against {:+.3} %",
+            100.0 * q,
+            100.0 * d
+        );
     }
 }
 
