@@ -10,6 +10,7 @@ use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
 use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
 use tiedarch::error::{Error, InputError};
+use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::{Scenario, keys};
 
@@ -115,6 +116,10 @@ enum Command {
         /// Write the time histories to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         history: Option<std::path::PathBuf>,
+        /// A train of axles in place of the strip: a TOML file of `[[axle]]` tables with
+        /// `position` (m behind the front), `load` (N) and optional `mass` (kg).
+        #[arg(long, value_name = "FILE.toml")]
+        axles: Option<std::path::PathBuf>,
         /// Write the DAF of every girder and rib element and every hanger to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         distributions: Option<std::path::PathBuf>,
@@ -272,6 +277,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             lp_ratio,
             linearised,
             history,
+            axles,
             distributions,
         } => {
             let model = parse_model(&model)?;
@@ -282,7 +288,21 @@ fn run(cli: Cli) -> Result<(), Error> {
                 lp_ratio,
                 linearised,
             };
-            let (row, result) = sweep::run_case(&variant, &case, &|| false)?;
+            let layout = match &axles {
+                Some(path) => {
+                    let text = std::fs::read_to_string(path).map_err(|e| {
+                        InputError::invalid(
+                            "--axles",
+                            path.display(),
+                            format!("a readable TOML file ({e})"),
+                        )
+                    })?;
+                    Some(AxleTrain::parse_layout(&path.display().to_string(), &text)?)
+                }
+                None => None,
+            };
+            let (row, result) =
+                sweep::run_case_with(&variant, &case, layout.as_deref(), &|| false)?;
             if let Some(path) = history {
                 write_history(&path, &result.history, &result.reference)?;
             }

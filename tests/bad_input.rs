@@ -133,3 +133,39 @@ fn good_input_gives_json() {
         assert!(v["modes"][0].get(key).is_some(), "{key}");
     }
 }
+
+#[test]
+fn axle_layouts() {
+    let good = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/trains/lm71-axles.toml");
+    let (code, stdout, stderr) = tiedarch(&[
+        "run",
+        "--scenario",
+        "beam",
+        "--model",
+        "sa",
+        "--alpha",
+        "0.3",
+        "--axles",
+        good,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["status"], "ok");
+    assert!(v["daf"]["girder_u3_0.50"].as_f64().unwrap() > 0.9);
+    let bad = temp_scenario("axles.toml", "[[axle]]\nposition = 0.0\nload = -250e3\n");
+    rejects(
+        &[
+            "run",
+            "--scenario",
+            "beam",
+            "--model",
+            "sa",
+            "--alpha",
+            "0.3",
+            "--axles",
+            &bad,
+        ],
+        &["axle[0].load", "-250000", "greater than 0 N"],
+    );
+}

@@ -5,6 +5,8 @@ use super::dynamic_amplification::Dafs;
 use super::passage::{self, ModalFacts, PassageResult, Peak};
 use super::prestressed::PrestressedBridge;
 use crate::error::{Error, InputError};
+use crate::loads::MovingLoad;
+use crate::loads::axle_train::{Axle, AxleTrain};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
 use crate::solvers::generalized_alpha::GeneralizedAlpha;
@@ -138,10 +140,21 @@ pub struct Row {
     pub wall_s: f64,
 }
 
-/// Runs one case.
+/// Runs one case with the scenario's strip.
 pub fn run_case(
     variant: &Variant,
     case: &Case,
+    cancel: &dyn Fn() -> bool,
+) -> Result<(Row, PassageResult), Error> {
+    run_case_with(variant, case, None, cancel)
+}
+
+/// Runs one case with the scenario's strip, or with a train of axles in its place (L_p/L
+/// is then the train's length over the span).
+pub fn run_case_with(
+    variant: &Variant,
+    case: &Case,
+    axles: Option<&[Axle]>,
     cancel: &dyn Fn() -> bool,
 ) -> Result<(Row, PassageResult), Error> {
     let scenario = &variant.bridge.scenario;
@@ -155,13 +168,25 @@ pub fn run_case(
         )
         .into());
     }
-    let settings = TransientSettings::strip(
+    let mut settings = TransientSettings::strip(
         &variant.bridge,
         case.model.terms(),
         speed,
         lp_ratio,
         case.linearised,
     );
+    let mut lp_ratio = lp_ratio;
+    if let Some(axles) = axles {
+        let train = AxleTrain {
+            axles: axles.to_vec(),
+            speed,
+            eccentricity: scenario.load.eccentricity,
+            gravity: scenario.steel.gravity,
+            terms: case.model.terms(),
+        };
+        lp_ratio = train.length() / variant.bridge.model.span;
+        settings.load = MovingLoad::Axles(train);
+    }
     let ga = GeneralizedAlpha::new(settings.rho_inf).map_err(|_| {
         InputError::invalid("run.rho_inf", settings.rho_inf, "a number from 0 to 1")
     })?;
