@@ -139,9 +139,10 @@ pub struct Distributions {
     pub hanger_dn: Vec<Option<f64>>,
 }
 
+/// dynamic / reference, None where the static reference vanishes (below 1e-12 of the
+/// dynamic value, or exactly zero): a DAF there would be noise over nothing.
 fn ratio(dynamic: f64, reference: f64) -> Option<f64> {
-    (reference.abs() > 1e-12 * dynamic.abs().max(1e-300) && reference != 0.0)
-        .then(|| dynamic / reference)
+    (reference > 0.0 && reference > 1e-12 * dynamic).then(|| dynamic / reference)
 }
 
 fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
