@@ -10,6 +10,7 @@ use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
 use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
 use tiedarch::error::{Error, InputError};
+use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::{Scenario, keys};
 
@@ -126,6 +127,13 @@ enum Command {
         /// Write the time histories to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         history: Option<std::path::PathBuf>,
+        /// A train of axles in place of the strip: a TOML file of `[[axle]]` tables with
+        /// `position` (m behind the front), `load` (N) and optional `mass` (kg).
+        #[arg(long, value_name = "FILE.toml")]
+        axles: Option<std::path::PathBuf>,
+        /// Write the DAF of every girder and rib element and every hanger to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        distributions: Option<std::path::PathBuf>,
     },
     /// Many passages in parallel: every combination of models, speeds, strip lengths and
     /// `--set key=v1,v2` values; one row per case.
@@ -373,6 +381,8 @@ fn run(command: Command) -> Result<(), Error> {
             lp_ratio,
             linearised,
             history,
+            axles,
+            distributions,
         } => {
             let model = parse_model(&model)?;
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
@@ -382,9 +392,26 @@ fn run(command: Command) -> Result<(), Error> {
                 lp_ratio,
                 linearised,
             };
-            let (row, result) = sweep::run_case(&variant, &case, &|| false)?;
+            let layout = match &axles {
+                Some(path) => {
+                    let text = std::fs::read_to_string(path).map_err(|e| {
+                        InputError::invalid(
+                            "--axles",
+                            path.display(),
+                            format!("a readable TOML file ({e})"),
+                        )
+                    })?;
+                    Some(AxleTrain::parse_layout(&path.display().to_string(), &text)?)
+                }
+                None => None,
+            };
+            let (row, result) =
+                sweep::run_case_with(&variant, &case, layout.as_deref(), &|| false)?;
             if let Some(path) = history {
                 write_history(&path, &result.history, &result.reference)?;
+            }
+            if let (Some(path), Some(d)) = (distributions, &result.distributions) {
+                write_distributions(&path, &variant, d)?;
             }
             if scenario.json {
                 print_json(&row);
@@ -691,6 +718,52 @@ fn write_history(
     std::fs::write(path, text).map_err(|e| {
         InputError::invalid(
             "--history",
+            path.display(),
+            format!("a writable path ({e})"),
+        )
+        .into()
+    })
+}
+
+fn write_distributions(
+    path: &std::path::Path,
+    variant: &Variant,
+    d: &tiedarch::analyses::dynamic_amplification::Distributions,
+) -> Result<(), Error> {
+    let o = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
+    let mut text = String::from("member,index,x1_m,daf_m2,daf_n,daf_n_total\n");
+    for (i, x) in d.girder_x.iter().enumerate() {
+        text.push_str(&format!(
+            "girder,{i},{x:.4},{},{},\n",
+            o(&d.girder_m2[i]),
+            o(&d.girder_n[i])
+        ));
+    }
+    let per_rib = d.rib_x.len() / 2;
+    for (i, x) in d.rib_x.iter().enumerate() {
+        let rib = if i < per_rib { "rib-" } else { "rib+" };
+        text.push_str(&format!(
+            "{rib},{},{x:.4},{},{},\n",
+            i % per_rib.max(1),
+            o(&d.rib_m2[i]),
+            o(&d.rib_n[i])
+        ));
+    }
+    let hangers = &variant.bridge.model.hangers;
+    let per_plane = hangers.len() / 2;
+    for (i, h) in hangers.iter().enumerate() {
+        let plane = if h.plane == 0 { "hanger-" } else { "hanger+" };
+        text.push_str(&format!(
+            "{plane},{},{:.4},,{},{}\n",
+            i % per_plane.max(1),
+            h.x1,
+            o(&d.hanger_dn[i]),
+            o(&d.hanger_n[i])
+        ));
+    }
+    std::fs::write(path, text).map_err(|e| {
+        InputError::invalid(
+            "--distributions",
             path.display(),
             format!("a writable path ({e})"),
         )
