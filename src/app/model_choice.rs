@@ -58,7 +58,7 @@ pub const TERM_INFO: [TermInfo; 6] = [
     },
     TermInfo {
         name: "convective flux",
-        explanation: "NSA-C: the flux of the convective momentum at the strip's ends",
+        explanation: "NSA only: (∂λ/∂t) c u' at the strip's front and tail (NSA-C drops it)",
         field: |t| &mut t.convective_flux,
     },
 ];
