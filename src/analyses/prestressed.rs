@@ -1,6 +1,7 @@
 //! The prestressed dead-load state that every later analysis starts from: the model, its
 //! assembler and mass matrix, and the zero configuration (paper Section 2.1).
 
+use super::responses::Probes;
 use crate::assembly::{Assembler, SparseMatrix};
 use crate::error::Result;
 use crate::model::Model;
@@ -28,6 +29,8 @@ pub struct PrestressedBridge {
     pub dead: ZeroConfiguration,
     /// The linear solver (its symbolic factorisation is reused).
     pub solver: LinearSolver,
+    /// What the recorded responses read, about the dead-load state.
+    pub probes: Probes,
 }
 
 impl PrestressedBridge {
@@ -45,6 +48,7 @@ impl PrestressedBridge {
         });
         let mut solver = LinearSolver::new();
         let dead = zero_configuration::solve(&model, &assembler, &mut solver, &dead_load, trial)?;
+        let probes = Probes::new(&model, &dead.solution.q);
         Ok(Self {
             scenario: scenario.clone(),
             properties,
@@ -54,6 +58,7 @@ impl PrestressedBridge {
             dead_load,
             dead,
             solver,
+            probes,
         })
     }
 

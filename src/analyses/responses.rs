@@ -3,7 +3,9 @@
 //! compares like with like.
 
 use super::prestressed::PrestressedBridge;
+use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::elements::{beam, cable};
+use crate::model::Model;
 use serde::Serialize;
 
 /// One instant's responses. Displacements, accelerations, moments and beam axial forces are
@@ -39,65 +41,176 @@ pub struct Sample {
     pub hanger_n: Vec<f64>,
 }
 
+/// A linear functional of the equation vector, Σ c · q[equation].
+#[derive(Debug, Clone, Default)]
+struct Probe(Vec<(usize, f64)>);
+
+impl Probe {
+    /// The local-displacement combination `row` of a beam element, Σ_i row_i · q_local,i,
+    /// written over the element's equations (its transformation and rigid arms folded in).
+    fn of_beam(model: &Model, element: usize, row: &Row12) -> Self {
+        let s = &model.beam_scatter[element];
+        let t = beam::transformation(&model.beams[element].rotation);
+        let global = t.transpose() * row;
+        Self(
+            s.equations
+                .iter()
+                .enumerate()
+                .map(|(j, &e)| (e, (0..12).map(|i| global[i] * s.map[(i, j)]).sum()))
+                .filter(|&(_, c)| c != 0.0)
+                .collect(),
+        )
+    }
+
+    /// A node's displacement `dof` (0-5: U1, U2, U3, Ψ1, Ψ2, Ψ3).
+    fn of_node(model: &Model, node: usize, dof: usize) -> Self {
+        let mut rows = model.node_rows(node, 6);
+        Self(rows.swap_remove(dof))
+    }
+
+    fn read(&self, q: &[f64]) -> f64 {
+        self.0.iter().map(|&(e, c)| c * q[e]).sum()
+    }
+}
+
+/// What [`measure`] reads of a beam element: M2 at its midpoint, and the local slopes u′,
+/// v′, w′ at the Gauss points of its mean axial strain with their dead-load values.
+#[derive(Debug, Clone)]
+struct BeamProbe {
+    element: usize,
+    m2: Probe,
+    slopes: Vec<(f64, [Probe; 3], [f64; 3])>,
+}
+
+impl BeamProbe {
+    fn new(model: &Model, element: usize, dead: &[f64]) -> Self {
+        let b = &model.beams[element];
+        let mid = BeamShape::at(0.5, b.length);
+        let slopes = gauss_01(3)
+            .iter()
+            .map(|&(xi, w)| {
+                let s = BeamShape::at(xi, b.length);
+                let p = [&s.u_x, &s.v_x, &s.w_x].map(|r| Probe::of_beam(model, element, r));
+                let d = [0, 1, 2].map(|k| p[k].read(dead));
+                (w, p, d)
+            })
+            .collect();
+        Self {
+            element,
+            m2: Probe::of_beam(model, element, &(b.section.e * b.section.i_y * mid.w_xx)),
+            slopes,
+        }
+    }
+
+    /// The live axial force: EA ε̄ of the total slopes (eq. of [`beam::axial_force`]) less
+    /// the dead-load state's.
+    fn live_axial_force(&self, model: &Model, u: &[f64], dead_axial: f64) -> f64 {
+        let section = &model.beams[self.element].section;
+        let eps: f64 = self
+            .slopes
+            .iter()
+            .map(|(w, p, d)| {
+                let [ux, vx, wx] = [0, 1, 2].map(|k| d[k] + p[k].read(u));
+                w * beam::green_strain(ux, vx, wx)
+            })
+            .sum();
+        section.e * section.area * eps - dead_axial
+    }
+}
+
+/// Everything [`measure`] reads, as linear functionals of the equation vector built once
+/// per bridge: a step's record then costs a few dot products per element instead of
+/// gathering and transforming every element's displacements.
+#[derive(Debug, Clone)]
+pub struct Probes {
+    girder_u3: [Probe; 2],
+    girder_a3: Vec<Probe>,
+    crown: Vec<Probe>,
+    girder: Vec<BeamProbe>,
+    ribs: Vec<BeamProbe>,
+    /// Per hanger: its bottom element and that element's dead-load end displacements.
+    hangers: Vec<(usize, cable::Vec6)>,
+}
+
+impl Probes {
+    /// The probes of `model` about the dead-load displacements `dead`.
+    pub fn new(model: &Model, dead: &[f64]) -> Self {
+        let span = model.span;
+        let u3_at = |x1: f64| {
+            let (e, xi) = model.girder_element_at(x1);
+            Probe::of_beam(model, e, &BeamShape::at(xi, model.beams[e].length).w)
+        };
+        let beams = |elements: &mut dyn Iterator<Item = &usize>| {
+            elements.map(|&e| BeamProbe::new(model, e, dead)).collect()
+        };
+        Self {
+            // The girder's local z is X3.
+            girder_u3: [u3_at(0.5 * span), u3_at(0.75 * span)],
+            girder_a3: model
+                .girder_nodes
+                .iter()
+                .map(|&n| Probe::of_node(model, n, 2))
+                .collect(),
+            crown: model
+                .crown_nodes()
+                .iter()
+                .map(|&n| Probe::of_node(model, n, 2))
+                .collect(),
+            girder: beams(&mut model.girder_elements.iter()),
+            ribs: beams(&mut model.rib_elements.iter().flatten()),
+            hangers: model
+                .hangers
+                .iter()
+                .map(|h| {
+                    (
+                        h.elements[0],
+                        model.cable_displacements(h.elements[0], dead),
+                    )
+                })
+                .collect(),
+        }
+    }
+}
+
 /// Measures the responses at the live displacement `u` and acceleration `a` (relative to
 /// the dead-load state).
 pub fn measure(bridge: &PrestressedBridge, u: &[f64], a: &[f64], time: f64, front: f64) -> Sample {
     let model = &bridge.model;
-    let dead = &bridge.dead.solution;
-    let total: Vec<f64> = dead.q.iter().zip(u).map(|(d, x)| d + x).collect();
-    let span = model.span;
-    let moment = |e: usize| {
-        let b = &model.beams[e];
-        beam::bending_moments(
-            &b.section,
-            b.length,
-            &model.beam_local_displacements(e, u),
-            0.5,
+    let probes = &bridge.probes;
+    let beam_axial = &bridge.dead.solution.state.beam_axial;
+    let live_n = |p: &BeamProbe| p.live_axial_force(model, u, beam_axial[p.element]);
+    let hanger_n = |&(e, dead): &(usize, cable::Vec6)| {
+        let el = &model.cables[e];
+        let total = dead + model.cable_displacements(e, u);
+        cable::response(
+            &el.section,
+            &el.chord,
+            bridge.dead.prestress[el.hanger],
+            &total,
         )
-        .0
+        .axial_force
     };
-    let live_n = |e: usize| {
-        let b = &model.beams[e];
-        beam::axial_force(
-            &b.section,
-            b.length,
-            &model.beam_local_displacements(e, &total),
-        ) - dead.state.beam_axial[e]
-    };
-    let hanger_n = |h: &crate::model::Hanger| {
-        let el = &model.cables[h.elements[0]];
-        let u = model.cable_displacements(h.elements[0], &total);
-        cable::response(&el.section, &el.chord, bridge.dead.prestress[el.hanger], &u).axial_force
-    };
-    let ribs: Vec<usize> = model.rib_elements.iter().flatten().copied().collect();
-    let crown: Vec<usize> = model.crown_nodes();
+    let crown = &probes.crown;
     let arch_u3_crown = if crown.is_empty() {
         0.0
     } else {
-        crown
-            .iter()
-            .map(|&n| model.node_displacement(u, n)[2])
-            .sum::<f64>()
-            / crown.len() as f64
+        crown.iter().map(|p| p.read(u)).sum::<f64>() / crown.len() as f64
     };
+    let [u3_050, u3_075] = &probes.girder_u3;
     Sample {
         time,
         front,
-        girder_u3_050: model.girder_u3_at(u, 0.5 * span),
-        girder_u3_075: model.girder_u3_at(u, 0.75 * span),
-        girder_a3_050: model.girder_u3_at(a, 0.5 * span),
-        girder_a3_075: model.girder_u3_at(a, 0.75 * span),
-        girder_a3: model
-            .girder_nodes
-            .iter()
-            .map(|&n| model.node_displacement(a, n)[2])
-            .collect(),
+        girder_u3_050: u3_050.read(u),
+        girder_u3_075: u3_075.read(u),
+        girder_a3_050: u3_050.read(a),
+        girder_a3_075: u3_075.read(a),
+        girder_a3: probes.girder_a3.iter().map(|p| p.read(a)).collect(),
         arch_u3_crown,
-        girder_m2: model.girder_elements.iter().map(|&e| moment(e)).collect(),
-        girder_n: model.girder_elements.iter().map(|&e| live_n(e)).collect(),
-        rib_m2: ribs.iter().map(|&e| moment(e)).collect(),
-        rib_n: ribs.iter().map(|&e| live_n(e)).collect(),
-        hanger_n: model.hangers.iter().map(hanger_n).collect(),
+        girder_m2: probes.girder.iter().map(|p| p.m2.read(u)).collect(),
+        girder_n: probes.girder.iter().map(live_n).collect(),
+        rib_m2: probes.ribs.iter().map(|p| p.m2.read(u)).collect(),
+        rib_n: probes.ribs.iter().map(live_n).collect(),
+        hanger_n: probes.hangers.iter().map(hanger_n).collect(),
     }
 }
 

@@ -46,7 +46,7 @@ pub fn response(section: &BeamSection, length: f64, q: &Vec12) -> BeamResponse {
     for &(xi, w) in gauss_01(3) {
         let s = BeamShape::at(xi, length);
         let (ux, vx, wx) = (s.u_x.dot(q), s.v_x.dot(q), s.w_x.dot(q));
-        eps += w * (ux + 0.5 * (ux * ux + vx * vx + wx * wx));
+        eps += w * green_strain(ux, vx, wx);
         deps += w * ((1.0 + ux) * s.u_x + vx * s.v_x + wx * s.w_x);
         let dx = w * length;
         geometric += dx
@@ -70,11 +70,16 @@ pub fn axial_force(section: &BeamSection, length: f64, q: &Vec12) -> f64 {
         .iter()
         .map(|&(xi, w)| {
             let s = BeamShape::at(xi, length);
-            let (ux, vx, wx) = (s.u_x.dot(q), s.v_x.dot(q), s.w_x.dot(q));
-            w * (ux + 0.5 * (ux * ux + vx * vx + wx * wx))
+            w * green_strain(s.u_x.dot(q), s.v_x.dot(q), s.w_x.dot(q))
         })
         .sum();
     section.e * section.area * eps
+}
+
+/// The Green-Lagrange strain of the beam axis, ε = u' + ½(u'² + v'² + w'²), from the local
+/// slopes at a point.
+pub fn green_strain(ux: f64, vx: f64, wx: f64) -> f64 {
+    ux + 0.5 * (ux * ux + vx * vx + wx * wx)
 }
 
 /// The consistent mass matrix ∫ [μ (NuᵀNu + NvᵀNv + NwᵀNw) + I_m NφᵀNφ] dx, with I_m the

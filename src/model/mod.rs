@@ -184,7 +184,7 @@ impl Model {
     }
 
     /// The rows of a node's `dofs` global dofs as combinations of `(equation, coefficient)`.
-    fn node_rows(&self, node: usize, dofs: usize) -> Vec<Vec<(usize, f64)>> {
+    pub(crate) fn node_rows(&self, node: usize, dofs: usize) -> Vec<Vec<(usize, f64)>> {
         match self.nodes[node].kind {
             NodeKind::Rigid { master, offset: r } => {
                 let m = &self.equations[master];
