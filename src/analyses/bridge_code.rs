@@ -37,9 +37,10 @@
 //!   the README; checked on the beam in `tests/trains.rs`).
 
 use super::prestressed::PrestressedBridge;
-use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
 use serde::Serialize;
+use std::sync::Arc;
 
 /// Ballasted track deck-acceleration limit, m/s².
 pub const BALLASTED_LIMIT: f64 = 3.5;
@@ -153,28 +154,68 @@ pub fn acceleration_band_hz(vertical_hz: &[f64]) -> f64 {
 /// to at least twice its length, transformed, every bin above `cutoff_hz` zeroed, and
 /// transformed back. A cut-off at or above the Nyquist frequency returns the record as is.
 pub fn low_pass(samples: &[f64], dt: f64, cutoff_hz: f64) -> Vec<f64> {
-    let n = samples.len();
-    if n < 4 || !(dt.is_finite() && dt > 0.0) || cutoff_hz >= 0.5 / dt {
-        return samples.to_vec();
-    }
-    let size = (2 * n).next_power_of_two();
-    let mut buffer: Vec<Complex<f64>> = samples
-        .iter()
-        .map(|&x| Complex::new(x, 0.0))
-        .chain(std::iter::repeat(Complex::new(0.0, 0.0)))
-        .take(size)
-        .collect();
-    let mut planner = FftPlanner::new();
-    planner.plan_fft_forward(size).process(&mut buffer);
-    let df = 1.0 / (size as f64 * dt);
-    for (k, b) in buffer.iter_mut().enumerate() {
-        let f = k.min(size - k) as f64 * df;
-        if f > cutoff_hz {
-            *b = Complex::new(0.0, 0.0);
+    LowPass::new(samples.len(), dt, cutoff_hz).apply(samples)
+}
+
+/// [`low_pass`] for many records of one length and time step: the FFT plans are made once.
+pub struct LowPass {
+    /// The forward and inverse transforms, or None where the filter passes the records as
+    /// they are.
+    plans: Option<[Arc<dyn Fft<f64>>; 2]>,
+    size: usize,
+    /// Bin spacing, Hz.
+    df: f64,
+    cutoff_hz: f64,
+}
+
+impl LowPass {
+    /// The filter of records of `len` samples every `dt` s, cut off at `cutoff_hz`.
+    pub fn new(len: usize, dt: f64, cutoff_hz: f64) -> Self {
+        let size = (2 * len).next_power_of_two();
+        if len < 4 || !(dt.is_finite() && dt > 0.0) || cutoff_hz >= 0.5 / dt {
+            return Self {
+                plans: None,
+                size,
+                df: 0.0,
+                cutoff_hz,
+            };
+        }
+        let mut planner = FftPlanner::new();
+        Self {
+            plans: Some([
+                planner.plan_fft_forward(size),
+                planner.plan_fft_inverse(size),
+            ]),
+            size,
+            df: 1.0 / (size as f64 * dt),
+            cutoff_hz,
         }
     }
-    planner.plan_fft_inverse(size).process(&mut buffer);
-    buffer[..n].iter().map(|c| c.re / size as f64).collect()
+
+    /// The filtered record (of the length the filter was made for).
+    pub fn apply(&self, samples: &[f64]) -> Vec<f64> {
+        let Some([forward, inverse]) = &self.plans else {
+            return samples.to_vec();
+        };
+        let size = self.size;
+        let mut buffer: Vec<Complex<f64>> = samples
+            .iter()
+            .map(|&x| Complex::new(x, 0.0))
+            .chain(std::iter::repeat(Complex::new(0.0, 0.0)))
+            .take(size)
+            .collect();
+        forward.process(&mut buffer);
+        for (k, b) in buffer.iter_mut().enumerate() {
+            if k.min(size - k) as f64 * self.df > self.cutoff_hz {
+                *b = Complex::new(0.0, 0.0);
+            }
+        }
+        inverse.process(&mut buffer);
+        buffer[..samples.len()]
+            .iter()
+            .map(|c| c.re / size as f64)
+            .collect()
+    }
 }
 
 /// A marked speed on an envelope.

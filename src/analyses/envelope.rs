@@ -236,10 +236,12 @@ pub fn run_point(
     let (daf, dynamic, filtered, raw) = if diverged.is_none() {
         let nodes = history.first().map_or(0, |h| h.girder_a3.len());
         let (mut filtered, mut raw) = (0.0_f64, 0.0_f64);
+        let filter = bridge_code::LowPass::new(history.len(), dt, band_hz);
         for j in 0..nodes {
             let series: Vec<f64> = history.iter().map(|h| h.girder_a3[j]).collect();
             raw = series.iter().fold(raw, |m, a| m.max(a.abs()));
-            filtered = bridge_code::low_pass(&series, dt, band_hz)
+            filtered = filter
+                .apply(&series)
                 .iter()
                 .fold(filtered, |m, a| m.max(a.abs()));
         }
