@@ -4,10 +4,11 @@
 use crate::assembly::SparseMatrix;
 use crate::error::SolverError;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::{
+    self, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
 use faer::sparse::linalg::lu::{self as sparse_lu, LuRef, LuSymbolicParams, NumericLu, SymbolicLu};
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::{ColMut, Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
@@ -31,11 +32,31 @@ impl SupernodalLu {
     }
 }
 
+/// A sparse Cholesky LLᵀ, always in faer's supernodal form, for the same reason as
+/// [`SupernodalLu`]; its solves with many right-hand sides (the modal static correction's
+/// blocks) go through dense kernels.
+#[derive(Debug)]
+pub struct SupernodalLlt {
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    values: Vec<f64>,
+}
+
+impl SupernodalLlt {
+    fn solve(&self, rhs: MatMut<'_, f64>) {
+        let llt = LltRef::new(&self.symbolic, &self.values);
+        let mut buffer = MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq),
+        );
+        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
+    }
+}
+
 /// A numeric factorisation ready to solve.
 #[derive(Debug)]
 pub enum Factorization {
     /// Sparse Cholesky of a symmetric positive definite matrix.
-    Cholesky(Llt<usize, f64>),
+    Cholesky(Box<SupernodalLlt>),
     /// Sparse LU with partial pivoting (non-symmetric or indefinite matrices).
     Lu(Box<SupernodalLu>),
 }
@@ -45,7 +66,7 @@ impl Factorization {
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
         let col = ColMut::from_slice_mut(rhs);
         match self {
-            Self::Cholesky(f) => f.solve_in_place(col),
+            Self::Cholesky(f) => f.solve(col.as_mat_mut()),
             Self::Lu(f) => f.solve(col.as_mat_mut()),
         }
     }
@@ -53,7 +74,7 @@ impl Factorization {
     /// Solves A X = B in place for several right-hand sides.
     pub fn solve_mat_in_place(&self, rhs: MatMut<'_, f64>) {
         match self {
-            Self::Cholesky(f) => f.solve_in_place(rhs),
+            Self::Cholesky(f) => f.solve(rhs),
             Self::Lu(f) => f.solve(rhs),
         }
     }
@@ -62,7 +83,7 @@ impl Factorization {
 /// Factorises matrices of one sparsity pattern, keeping the symbolic analyses.
 #[derive(Debug, Default)]
 pub struct LinearSolver {
-    cholesky: Option<SymbolicLlt<usize>>,
+    cholesky: Option<Arc<SymbolicCholesky<usize>>>,
     lu: Option<Arc<SymbolicLu<usize>>>,
 }
 
@@ -79,18 +100,42 @@ impl LinearSolver {
             detail,
         };
         if self.cholesky.is_none() {
-            self.cholesky = Some(
-                SymbolicLlt::try_new(a.symbolic(), Side::Lower)
-                    .map_err(|e| singular(format!("{e:?}")))?,
-            );
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            let symbolic = cholesky::factorize_symbolic_cholesky(
+                a.symbolic(),
+                Side::Lower,
+                SymmetricOrdering::Amd,
+                params,
+            )
+            .map_err(|e| singular(format!("{e:?}")))?;
+            self.cholesky = Some(Arc::new(symbolic));
         }
         let symbolic = self
             .cholesky
             .clone()
             .ok_or_else(|| singular("no symbolic analysis".into()))?;
-        Llt::try_new_with_symbolic(symbolic, a.as_ref(), Side::Lower)
-            .map(Factorization::Cholesky)
-            .map_err(|e| singular(format!("not positive definite: {e:?}")))
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut buffer = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        symbolic
+            .factorize_numeric_llt(
+                &mut values,
+                a.as_ref(),
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                Default::default(),
+            )
+            .map_err(|e| singular(format!("not positive definite: {e:?}")))?;
+        Ok(Factorization::Cholesky(Box::new(SupernodalLlt {
+            symbolic,
+            values,
+        })))
     }
 
     /// LU of a general matrix.
