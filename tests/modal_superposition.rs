@@ -9,11 +9,11 @@ use moving_load_series::moving_force_midspan_daf;
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
 use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
-use tiedarch::error::{Error, InputError};
+use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::modal_transient::{ModalBasis, ModalTransient};
-use tiedarch::solvers::transient::TransientSettings;
+use tiedarch::solvers::modal_transient::{ModalBasis, ModalTransient, RECOVERY_BLOCK};
+use tiedarch::solvers::transient::{StepOutcome, TransientSettings};
 
 fn beam(sets: &[&str]) -> Variant {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -167,4 +167,54 @@ fn bad_cutoffs_and_the_full_tangent_are_refused() {
     let e = ModalTransient::new(Arc::clone(&v.bridge), settings, v.facts.rule, basis, true)
         .unwrap_err();
     assert!(e.to_string().contains("run.method"), "{e}");
+}
+
+#[test]
+fn a_diverging_modal_run_stops_at_the_failing_step_with_every_step_before_it_recorded() {
+    // NSA at α = 12 drives the beam past its buckling speed (λc² beyond the loaded beam's
+    // Euler load). The modal run recovers and records its steps in blocks of
+    // RECOVERY_BLOCK; it must still stop at the step whose growth check fails (here inside
+    // a block), with each step before it recorded once, in order, and none after it.
+    let v = beam(&[]);
+    let speed = 12.0 * 2.0 * v.facts.first_vertical_hz * v.bridge.model.span;
+    let mut settings =
+        TransientSettings::strip(&v.bridge, MassModel::Nsa.terms(), speed, 1.0, true);
+    settings.method = Method::Modal;
+    let mut stepper = v.facts.stepper(&v.bridge, settings).unwrap();
+    let error = loop {
+        match stepper.step() {
+            Ok(StepOutcome::Advanced { .. }) => {}
+            Ok(StepOutcome::Finished) => panic!("NSA at α = 12 did not diverge"),
+            Err(e) => break e,
+        }
+    };
+    let SolverError::Diverged { time, step, cause } = error else {
+        panic!("{error}");
+    };
+    assert!(cause.contains("grows without bound"), "{cause}");
+    assert_ne!(
+        step % RECOVERY_BLOCK,
+        0,
+        "step {step} ends a block: pick another speed"
+    );
+    let record = stepper.progress().record;
+    assert_eq!(record.steps, step - 1);
+    assert_eq!(
+        record.history.len(),
+        step,
+        "t = 0 and the steps before {step}"
+    );
+    for (i, s) in record.history.iter().enumerate() {
+        assert!(
+            (s.time - i as f64 * record.dt).abs() < 1e-9 * record.dt.max(s.time),
+            "sample {i} at {}",
+            s.time
+        );
+    }
+    assert!(
+        (record.time + record.dt - time).abs() < 1e-9,
+        "{} + {} against {time}",
+        record.time,
+        record.dt
+    );
 }

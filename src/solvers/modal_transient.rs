@@ -15,7 +15,10 @@
 //!
 //! The time step, the observation period, the load's terms and the growth check are those
 //! of [`super::transient::Transient`]; the responses are recovered from u and a = Φ q̈ by
-//! the same [`responses::measure`].
+//! the same [`responses::measure`]. The modal equations need nothing of u, so u and a are
+//! recovered [`RECOVERY_BLOCK`] steps at a time (dense matrix products and one sparse solve
+//! with as many right-hand sides, several times cheaper per step than one by one) and then
+//! checked and recorded step by step, as if each had been recovered on its own.
 
 use super::generalized_alpha::GeneralizedAlpha;
 use super::transient::{
@@ -29,6 +32,8 @@ use crate::assembly::Assembler;
 use crate::elements::beam;
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::moving_strip::ElementLoad;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
@@ -215,20 +220,47 @@ impl ModalBasis {
         f
     }
 
-    /// u = Φ q.
-    pub fn expand(&self, q: &DVector<f64>) -> Vec<f64> {
-        (&self.shapes * q).data.into()
-    }
-
-    /// Φ q on the girder's equations only, zero elsewhere: all that the record reads of
-    /// the acceleration, at a fraction of [`Self::expand`]'s cost.
-    pub fn expand_on_deck(&self, q: &DVector<f64>) -> Vec<f64> {
-        let mut out = vec![0.0; self.shapes.nrows()];
-        for (&row, x) in self.deck_rows.iter().zip((&self.deck_shapes * q).iter()) {
-            out[row] = *x;
+    /// Φ Q for the columns of `q` (modes × steps, column-major), zero off the girder's
+    /// equations: all that the record reads of the accelerations, at a fraction of the
+    /// whole product's cost. Column-major, equations × steps.
+    fn expand_on_deck(&self, q: &[f64], steps: usize) -> Vec<f64> {
+        let (n, r, d) = (self.shapes.nrows(), self.len(), self.deck_rows.len());
+        let mut deck = vec![0.0; d * steps];
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut deck, d, steps),
+            Accum::Replace,
+            MatRef::from_column_major_slice(self.deck_shapes.as_slice(), d, r),
+            MatRef::from_column_major_slice(q, r, steps),
+            1.0,
+            Par::Seq,
+        );
+        let mut out = vec![0.0; n * steps];
+        for (column, values) in out.chunks_exact_mut(n).zip(deck.chunks_exact(d)) {
+            for (&row, x) in self.deck_rows.iter().zip(values) {
+                column[row] = *x;
+            }
         }
         out
     }
+}
+
+/// The block of steps recovered together: [`ModalTransient`] integrates the modal
+/// coordinates step by step (they need nothing else), and recovers the displacements
+/// and accelerations of up to this many steps at once, as two matrix products and one
+/// sparse solve with as many right-hand sides, before recording them in order.
+pub const RECOVERY_BLOCK: usize = 32;
+
+/// Steps integrated and not yet recorded (column-major blocks, one column per step).
+#[derive(Debug, Default)]
+struct Pending {
+    /// q − Ω⁻² Φᵀ F with the static correction, q without (modes × steps).
+    corrected: Vec<f64>,
+    /// The load's force on the girder F, with the static correction (equations × steps).
+    forces: Vec<f64>,
+    /// q̈ (modes × steps).
+    accelerations: Vec<f64>,
+    /// Time and step number of every column.
+    steps: Vec<(f64, usize)>,
 }
 
 /// A resumable modal-superposition run, the counterpart of
@@ -245,6 +277,10 @@ pub struct ModalTransient {
     q: DVector<f64>,
     v: DVector<f64>,
     a: DVector<f64>,
+    /// The integration's clock (the record's lags by the steps pending).
+    time: f64,
+    steps: usize,
+    pending: Pending,
     growth: Growth,
 }
 
@@ -289,6 +325,9 @@ impl ModalTransient {
             q: DVector::zeros(r),
             v: DVector::zeros(r),
             a: DVector::zeros(r),
+            time: 0.0,
+            steps: 0,
+            pending: Pending::default(),
             growth,
         })
     }
@@ -308,25 +347,34 @@ impl ModalTransient {
         &self.q
     }
 
-    /// Whether the observation period is over.
+    /// Whether the observation period is over (and every step recorded).
     pub fn is_finished(&self) -> bool {
         self.record.is_finished()
     }
 
-    /// The live displacement at the present state: Φ q, plus the static correction.
-    pub fn displacement(&self) -> Vec<f64> {
-        self.recover(&self.q, &self.v, &self.a, self.record.time)
-    }
-
-    /// u = Φ q plus, with the static correction, K_T0⁻¹ F − Φ Ω⁻² Φᵀ F, F the load's force
-    /// on the girder at `time`: its weight and, for a moving mass, its interaction forces
-    /// −(M_ns ä + C_ns u̇ + K_ns u) at the modal state (q, v, a).
-    fn recover(&self, q: &DVector<f64>, v: &DVector<f64>, a: &DVector<f64>, time: f64) -> Vec<f64> {
+    /// Adds the state (q, v, a) at `time`, step `step`, to the pending block: q, or with
+    /// the static correction q − Ω⁻² Φᵀ F and F itself, F the load's force on the girder
+    /// at `time`: its weight and, for a moving mass, its interaction forces
+    /// −(M_ns ä + C_ns u̇ + K_ns u) at the modal state.
+    fn pend(
+        &mut self,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+        a: &DVector<f64>,
+        time: f64,
+        step: usize,
+    ) {
+        let pending = &mut self.pending;
+        pending.steps.push((time, step));
+        pending.accelerations.extend(a.iter());
         if !self.static_correction {
-            return self.basis.expand(q);
+            pending.corrected.extend(q.iter());
+            return;
         }
         let model = &self.bridge.model;
-        let mut f = vec![0.0; model.n_equations];
+        let start = pending.forces.len();
+        pending.forces.resize(start + model.n_equations, 0.0);
+        let f = &mut pending.forces[start..];
         let mut modal = DVector::zeros(self.basis.len());
         for l in self.record.settings.load.element_loads(model, time) {
             let p = self.basis.local(l.element);
@@ -336,23 +384,59 @@ impl ModalTransient {
                 - l.stiffness * as12(&(p * q));
             modal.gemv_tr(1.0, p, &DVector::from_column_slice(force.as_slice()), 1.0);
             let t = beam::transformation(&model.beams[l.element].rotation);
-            Assembler::add_beam_load(model, l.element, (t.transpose() * force).as_slice(), &mut f);
+            Assembler::add_beam_load(model, l.element, (t.transpose() * force).as_slice(), f);
         }
-        // Φ q − Φ Ω⁻² Φᵀ F as one product Φ (q − Ω⁻² Φᵀ F).
-        let corrected = DVector::from_iterator(
-            modal.len(),
+        pending.corrected.extend(
             q.iter()
                 .zip(modal.iter().zip(&self.basis.omega2))
                 .map(|(q, (f, w2))| q - f / w2),
         );
-        self.bridge
-            .dead
-            .solution
-            .factorization
-            .solve_in_place(&mut f);
-        let mut u = self.basis.expand(&corrected);
-        u.iter_mut().zip(&f).for_each(|(x, s)| *x += s);
-        u
+    }
+
+    /// Recovers the pending steps, u = Φ (q − Ω⁻² Φᵀ F) + K_T0⁻¹ F (the mode-acceleration
+    /// method) and the girder's accelerations Φ q̈, checks their growth and records them
+    /// in order.
+    fn flush(&mut self) -> Result<(), SolverError> {
+        let Pending {
+            corrected,
+            forces,
+            accelerations,
+            steps,
+        } = std::mem::take(&mut self.pending);
+        let k = steps.len();
+        if k == 0 {
+            return Ok(());
+        }
+        let (n, r) = (self.bridge.model.n_equations, self.basis.len());
+        let (mut u, accumulate) = if self.static_correction {
+            let mut u = forces;
+            self.bridge
+                .dead
+                .solution
+                .factorization
+                .solve_mat_in_place(MatMut::from_column_major_slice_mut(&mut u, n, k));
+            (u, Accum::Add)
+        } else {
+            (vec![0.0; n * k], Accum::Replace)
+        };
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut u, n, k),
+            accumulate,
+            MatRef::from_column_major_slice(self.basis.shapes.as_slice(), n, r),
+            MatRef::from_column_major_slice(&corrected, r, k),
+            1.0,
+            Par::Seq,
+        );
+        let acceleration = self.basis.expand_on_deck(&accelerations, k);
+        for ((u, a), &(time, step)) in u
+            .chunks_exact(n)
+            .zip(acceleration.chunks_exact(n))
+            .zip(&steps)
+        {
+            self.growth.check(&self.bridge.model, u, time, step)?;
+            self.record.advance(&self.bridge, u, a);
+        }
+        Ok(())
     }
 
     /// Advances one time step.
@@ -362,13 +446,13 @@ impl ModalTransient {
         }
         let ga = self.integrator;
         let dt = self.record.dt;
-        let (t_next, step_next) = (self.record.time + dt, self.record.steps + 1);
+        let (t_next, step_next) = (self.time + dt, self.steps + 1);
         let bad = |e| SolverError::Diverged {
             time: t_next,
             step: step_next,
             cause: format!("invalid integrator state ({e})"),
         };
-        let t_alpha = self.record.time + (1.0 - ga.alpha_f) * dt;
+        let t_alpha = self.time + (1.0 - ga.alpha_f) * dt;
         let loads = self
             .record
             .settings
@@ -448,14 +532,15 @@ impl ModalTransient {
                 cause: "a non-finite modal coordinate (NaN)".into(),
             });
         }
-        let u = self.recover(&q1, &v1, &a1, t_next);
-        self.growth
-            .check(&self.bridge.model, &u, t_next, step_next)?;
-        let acceleration = self.basis.expand_on_deck(&a1);
+        self.pend(&q1, &v1, &a1, t_next, step_next);
         self.q = q1;
         self.v = v1;
         self.a = a1;
-        self.record.advance(&self.bridge, &u, &acceleration);
+        self.time = t_next;
+        self.steps = step_next;
+        if self.pending.steps.len() == RECOVERY_BLOCK || self.record.is_finished_at(self.time) {
+            self.flush()?;
+        }
         Ok(StepOutcome::Advanced { iterations: 1 })
     }
 }

@@ -253,7 +253,12 @@ impl Record {
 
     /// Whether the observation period is over.
     pub fn is_finished(&self) -> bool {
-        self.time >= self.end_time - 1e-9 * self.dt
+        self.is_finished_at(self.time)
+    }
+
+    /// Whether a run at `time` is past the observation period.
+    pub fn is_finished_at(&self, time: f64) -> bool {
+        time >= self.end_time - 1e-9 * self.dt
     }
 
     /// Takes one step: the clock advances and the responses measured at the new state
