@@ -503,7 +503,9 @@ impl ModalTransient {
                 .any(|x| *x != 0.0)
         });
         let correction = if moving_mass {
-            let mut effective = DMatrix::from_diagonal(&diagonal);
+            // Σ_e P_eᵀ E_e P_e as one product: the rows of every loaded element's P_e on
+            // the degrees of freedom its E_e touches, stacked, against E_e P_e on those.
+            let mut touched = Vec::with_capacity(loads.len());
             for l in &loads {
                 let p = self.basis.local(l.element);
                 let local = |x: &DVector<f64>| p * x;
@@ -512,9 +514,33 @@ impl ModalTransient {
                     + l.stiffness * as12(&local(&qm));
                 residual.gemv_tr(-1.0, p, &DVector::from_column_slice(force.as_slice()), 1.0);
                 let e: beam::Mat12 = l.mass * c_m + l.damping * c_c + l.stiffness * c_k;
-                let ep = DMatrix::from_column_slice(12, 12, e.as_slice()) * p;
-                effective.gemm_tr(1.0, p, &ep, 1.0);
+                let dofs: Vec<usize> = (0..12)
+                    .filter(|&i| (0..12).any(|j| e[(i, j)] != 0.0 || e[(j, i)] != 0.0))
+                    .collect();
+                touched.push((p, e, dofs));
             }
+            let k: usize = touched.iter().map(|(_, _, dofs)| dofs.len()).sum();
+            let (mut rows, mut weighted) = (vec![0.0; k * r], vec![0.0; k * r]);
+            let mut at = 0;
+            for (p, e, dofs) in &touched {
+                for (a, &i) in dofs.iter().enumerate() {
+                    for j in 0..r {
+                        rows[j * k + at + a] = p[(i, j)];
+                        weighted[j * k + at + a] =
+                            dofs.iter().map(|&b| e[(i, b)] * p[(b, j)]).sum();
+                    }
+                }
+                at += dofs.len();
+            }
+            let mut effective = DMatrix::from_diagonal(&diagonal);
+            matmul(
+                MatMut::from_column_major_slice_mut(effective.as_mut_slice(), r, r),
+                Accum::Add,
+                MatRef::from_column_major_slice(&rows, k, r).transpose(),
+                MatRef::from_column_major_slice(&weighted, k, r),
+                1.0,
+                Par::Seq,
+            );
             effective.lu().solve(&residual).ok_or_else(|| SolverError::Diverged {
                 time: t_next,
                 step: step_next,
