@@ -107,6 +107,20 @@ pub enum SolverError {
         /// What happened and its likely cause.
         cause: String,
     },
+    /// A continuation (load stepping) that could not reach the whole load.
+    #[error(
+        "{what}: load stepping stopped at load factor {reached:.4} of 1 (an increment of {increment:.2e} failed: {cause})"
+    )]
+    Continuation {
+        /// Which solution.
+        what: String,
+        /// The largest load factor reached with a converged state.
+        reached: f64,
+        /// The smallest increment tried from there.
+        increment: f64,
+        /// Why that last increment failed.
+        cause: String,
+    },
     /// A non-finite number appeared.
     #[error("{what}: a non-finite value appeared ({detail})")]
     NonFinite {

@@ -6,6 +6,16 @@
 //! Each outer iteration solves the nonlinear static equilibrium u(s) for the current
 //! stresses, then the sensitivity K_T ∂u/∂s = −∂f_int/∂s gives the Jacobian of the anchor
 //! displacements, and s ← s − J⁻¹ U3_anchor.
+//!
+//! The whole dead load is tried first. Where that Newton fails, the dead load is applied
+//! in increments λ F_dead (load stepping, a continuation in λ), each solved by the same
+//! Newton from the last converged state scaled by the load ratio, the increment halved on
+//! a failure and doubled after a success. The problem is elastic, so the state reached at
+//! λ = 1 does not depend on the path (it satisfies the same equations to the same
+//! tolerances). Where the ribs are slender (small εF) the Jacobian J is nearly singular at
+//! the trial post-tensioning: a pattern of post-tensioning that the ribs absorb by bending
+//! hardly moves the anchors, so the first full-load step asks for terapascals of
+//! post-tensioning and the static Newton cannot recover from it.
 
 use super::linear::LinearSolver;
 use super::static_newton::{self, StaticSolution};
@@ -16,8 +26,10 @@ use nalgebra::{DMatrix, DVector};
 
 /// Largest vertical anchor displacement accepted, m (spec: 0.01 mm).
 pub const ANCHOR_TOLERANCE: f64 = 1e-5;
-/// Outer iteration limit.
+/// Outer iteration limit (per load increment).
 pub const MAX_ITERATIONS: usize = 30;
+/// Smallest load increment of the load stepping, as a fraction of the dead load.
+pub const MIN_LOAD_INCREMENT: f64 = 1.0 / 1024.0;
 
 /// The prestressed dead-load state.
 #[derive(Debug)]
@@ -30,8 +42,10 @@ pub struct ZeroConfiguration {
     pub hanger_forces: Vec<f64>,
     /// The largest |U3| at an anchorage, m.
     pub max_anchor_residual: f64,
-    /// Outer Newton iterations on the post-tensioning.
+    /// Outer Newton iterations on the post-tensioning (of the last load increment).
     pub iterations: usize,
+    /// Load increments taken: 1 where the whole dead load converged at once.
+    pub load_steps: usize,
 }
 
 /// The vertical displacement of every hanger anchor as rows over the equations.
@@ -44,7 +58,9 @@ fn anchor_u3(model: &Model, q: &[f64]) -> Vec<f64> {
 }
 
 /// Finds the zero configuration, starting from the trial initial stress `trial` in every
-/// hanger (spec: g^G Δ / 2 per hanger, divided by A^H).
+/// hanger (spec: g^G Δ / 2 per hanger, divided by A^H): the whole dead load at once, and
+/// where that fails, in load increments ([`solve_in_steps`], see the module's
+/// documentation).
 pub fn solve(
     model: &Model,
     assembler: &Assembler,
@@ -52,12 +68,99 @@ pub fn solve(
     dead_load: &[f64],
     trial: f64,
 ) -> Result<ZeroConfiguration, SolverError> {
+    let (nh, n) = (model.hangers.len(), model.n_equations);
+    let prestress = vec![trial; nh];
+    let whole = match at_load(model, assembler, solver, dead_load, prestress, vec![0.0; n]) {
+        Ok(zero) => return Ok(zero),
+        Err(e) => e,
+    };
+    solve_in_steps(model, assembler, solver, dead_load, trial, 0.5).map_err(|e| match e {
+        SolverError::Continuation {
+            what,
+            reached,
+            increment,
+            cause,
+        } => SolverError::Continuation {
+            what: format!("{what}, after the whole dead load at once failed ({whole})"),
+            reached,
+            increment,
+            cause,
+        },
+        other => other,
+    })
+}
+
+/// The zero configuration by load stepping: the dead load λ F_dead for λ from 0 to 1, the
+/// first increment `first_increment`, each solved by Newton on the post-tensioning from
+/// the last converged state scaled by the load ratio (from `trial` λ and no displacement at
+/// the first), the increment halved on a failure (down to [`MIN_LOAD_INCREMENT`]) and
+/// doubled after a success.
+pub fn solve_in_steps(
+    model: &Model,
+    assembler: &Assembler,
+    solver: &mut LinearSolver,
+    dead_load: &[f64],
+    trial: f64,
+    first_increment: f64,
+) -> Result<ZeroConfiguration, SolverError> {
+    let (nh, n) = (model.hangers.len(), model.n_equations);
+    let mut reached = 0.0_f64;
+    let mut last: Option<ZeroConfiguration> = None;
+    let mut increment = first_increment.clamp(MIN_LOAD_INCREMENT, 1.0);
+    let mut steps = 0;
+    loop {
+        let target = (reached + increment).min(1.0);
+        let (prestress, q) = match &last {
+            None => (vec![trial * target; nh], vec![0.0; n]),
+            Some(z) => {
+                let ratio = target / reached;
+                (
+                    z.prestress.iter().map(|s| s * ratio).collect(),
+                    z.solution.q.iter().map(|x| x * ratio).collect(),
+                )
+            }
+        };
+        let load: Vec<f64> = dead_load.iter().map(|f| f * target).collect();
+        match at_load(model, assembler, solver, &load, prestress, q) {
+            Ok(mut zero) => {
+                steps += 1;
+                if target >= 1.0 {
+                    zero.load_steps = steps;
+                    return Ok(zero);
+                }
+                reached = target;
+                last = Some(zero);
+                increment = (2.0 * increment).min(1.0 - reached);
+            }
+            Err(e) => {
+                if increment / 2.0 < MIN_LOAD_INCREMENT {
+                    return Err(SolverError::Continuation {
+                        what: "zero configuration (hanger post-tensioning)".into(),
+                        reached,
+                        increment,
+                        cause: e.to_string(),
+                    });
+                }
+                increment /= 2.0;
+            }
+        }
+    }
+}
+
+/// The Newton iteration on the post-tensioning under the load `load`, from the
+/// post-tensioning `prestress` and the displacements `q`.
+fn at_load(
+    model: &Model,
+    assembler: &Assembler,
+    solver: &mut LinearSolver,
+    load: &[f64],
+    mut prestress: Vec<f64>,
+    mut q: Vec<f64>,
+) -> Result<ZeroConfiguration, SolverError> {
     let nh = model.hangers.len();
-    let mut prestress = vec![trial; nh];
-    let mut q = vec![0.0; model.n_equations];
     let mut iteration = 0;
     loop {
-        let solution = static_newton::solve(model, assembler, solver, dead_load, &prestress, q)?;
+        let solution = static_newton::solve(model, assembler, solver, load, &prestress, q)?;
         let r = anchor_u3(model, &solution.q);
         let max_anchor_residual = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         if max_anchor_residual < ANCHOR_TOLERANCE || nh == 0 {
@@ -72,6 +175,7 @@ pub fn solve(
                 hanger_forces,
                 max_anchor_residual,
                 iterations: iteration,
+                load_steps: 1,
             });
         }
         if iteration == MAX_ITERATIONS {
