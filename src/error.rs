@@ -121,6 +121,14 @@ pub enum SolverError {
         /// Why that last increment failed.
         cause: String,
     },
+    /// An equilibrium state that is not stable.
+    #[error("{what} is not a stable equilibrium: {detail}")]
+    Unstable {
+        /// Which state, of which structure.
+        what: String,
+        /// What is unstable and why.
+        detail: String,
+    },
     /// A non-finite number appeared.
     #[error("{what}: a non-finite value appeared ({detail})")]
     NonFinite {

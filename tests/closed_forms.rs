@@ -207,7 +207,10 @@ fn funicular_tie_force_of_a_parabolic_tied_arch() {
         "mesh.hanger_elements=2".to_string(),
     ];
     let scenario = Scenario::load("paper-300", &sets).unwrap();
-    let bridge = PrestressedBridge::new(&scenario).unwrap();
+    // Equilibrium alone: with 59 hangers the rigid knuckle's end moment puts hanger 2 in
+    // compression (about −2540 kN), so this variant's dead state is refused as unstable by
+    // `PrestressedBridge::new`; its tie force is still a statics check.
+    let bridge = PrestressedBridge::equilibrium(&scenario).unwrap();
     let m = &bridge.model;
     let mid = element_near(m, &m.girder_elements, m.span / 2.0).unwrap();
     let tie = bridge.dead.solution.state.beam_axial[mid];

@@ -1,12 +1,14 @@
 //! The paper's parameter variants (Figs. 11-14) at the edges of the range: εF = 0.05, whose
-//! zero configuration needs load stepping.
+//! zero configuration needs load stepping, and the dead-load states that are not stable
+//! equilibria (a hanger in compression), which must be refused, not integrated.
 
 use tiedarch::analyses::modal;
 use tiedarch::analyses::prestressed::PrestressedBridge;
+use tiedarch::error::{Error, SolverError};
 use tiedarch::scenario::Scenario;
 use tiedarch::solvers::linear::LinearSolver;
 use tiedarch::solvers::static_newton::norm;
-use tiedarch::solvers::zero_configuration;
+use tiedarch::solvers::{eigen, zero_configuration};
 
 fn sets(items: &[&str]) -> Vec<String> {
     items.iter().map(|s| s.to_string()).collect()
@@ -35,13 +37,13 @@ fn zero_displacement_and_balance(bridge: &PrestressedBridge) -> (f64, f64) {
 }
 
 #[test]
-fn eps_f_005_zero_configuration_is_reached_by_load_stepping() {
+fn eps_f_005_zero_configuration_is_reached_by_load_stepping_and_refused_as_unstable() {
     // εF = 0.05: the whole dead load at once fails (the prestress Jacobian is nearly singular
     // at the trial post-tensioning, the first step asks for 1.5 TPa); load stepping reaches
     // the zero configuration, which must satisfy the zero-displacement method (eq. 1-2) and
     // static equilibrium.
     let scenario = Scenario::load("paper-300", &sets(&["bridge.eps_f=0.05"])).unwrap();
-    let bridge = PrestressedBridge::new(&scenario).unwrap();
+    let bridge = PrestressedBridge::equilibrium(&scenario).unwrap();
     assert!(
         bridge.dead.load_steps > 1,
         "{} load steps",
@@ -58,6 +60,17 @@ fn eps_f_005_zero_configuration_is_reached_by_load_stepping() {
         "anchors {anchors}"
     );
     assert!(balance < 1e-8, "out of balance {balance}");
+    // Its end hangers are in compression: the state is not a stable equilibrium, and
+    // building the bridge for any analysis says so, naming the variant and the hanger.
+    assert!(bridge.dead.hanger_forces[0] < 0.0);
+    match PrestressedBridge::new(&scenario) {
+        Err(Error::Solver(e @ SolverError::Unstable { .. })) => {
+            let message = e.to_string();
+            assert!(message.contains("εF = 0.05"), "{message}");
+            assert!(message.contains("hanger 1 at X1 = 18.75 m"), "{message}");
+        }
+        other => panic!("expected an unstable dead state, got {other:?}"),
+    }
 }
 
 #[test]
@@ -109,4 +122,86 @@ fn load_stepping_reaches_the_state_of_the_whole_load() {
         frequency_difference < 1e-9,
         "frequencies {frequency_difference}"
     );
+}
+
+/// The eigenvalue ω² of the highest transverse mode of a hanger's chain of n cable elements
+/// (element length h, mass per metre μ, its ends held) under the axial force N: the
+/// discrete string with the cable's mass (μh/12)[5, 1; 1, 5] and initial-stress stiffness
+/// (N/h)[1, −1; −1, 1] has ω²_k = (N/h)(2 − 2cos θ_k) / ((μh/12)(10 + 2cos θ_k)),
+/// θ_k = kπ/n; for N < 0 the highest, k = n − 1, is the most negative.
+fn compressed_string_eigenvalue(n: usize, h: f64, mu: f64, force: f64) -> f64 {
+    let c = ((n - 1) as f64 * std::f64::consts::PI / n as f64).cos();
+    (force / h) * (2.0 - 2.0 * c) / (mu * h / 12.0 * (10.0 + 2.0 * c))
+}
+
+#[test]
+fn hanger_variants_with_a_compressed_hanger_are_refused_and_the_others_are_stable() {
+    // Figs. 13-14 (εF = 0.15, εA = 1.5): with m = 19 and 23 the rigid knuckle's end moment
+    // over the shorter first panels puts hanger 2 in compression in the zero configuration.
+    // That state has negative eigenvalues of K_T0, the compressed hanger's string modes
+    // (checked against the discrete string's closed form), so every moving load diverged
+    // within a few steps; it must be refused instead. m = 11 and 15 stay stable.
+    for (m, station) in [(19, 30.0), (23, 25.0)] {
+        let scenario = Scenario::load(
+            "paper-300",
+            &sets(&[
+                &format!("bridge.hangers={m}"),
+                "bridge.eps_f=0.15",
+                "bridge.eps_a=1.5",
+            ]),
+        )
+        .unwrap();
+        let bridge = PrestressedBridge::equilibrium(&scenario).unwrap();
+        let hanger = &bridge.model.hangers[1];
+        assert!((hanger.x1 - station).abs() < 1e-9);
+        let force = bridge.dead.hanger_forces[1];
+        let element = &bridge.model.cables[hanger.elements[0]];
+        let expected = compressed_string_eigenvalue(
+            hanger.elements.len(),
+            element.chord.norm(),
+            element.section.mass,
+            force,
+        );
+        let lowest = eigen::lowest_modes(bridge.tangent(), &bridge.mass, 1, 2.0 * expected)
+            .unwrap()
+            .values[0];
+        println!(
+            "m = {m}: hanger 2 {:.1} kN, lowest ω² of K_T0 {lowest:.1}, compressed string {expected:.1}",
+            force / 1e3
+        );
+        assert!(force < 0.0);
+        assert!(
+            (lowest / expected - 1.0).abs() < 0.02,
+            "lowest {lowest} against {expected}"
+        );
+        match PrestressedBridge::new(&scenario) {
+            Err(Error::Solver(e @ SolverError::Unstable { .. })) => {
+                let message = e.to_string();
+                assert!(message.contains(&format!("m = {m}")), "{message}");
+                assert!(
+                    message.contains(&format!("hanger 2 at X1 = {station:.2} m")),
+                    "{message}"
+                );
+            }
+            other => panic!("m = {m}: expected an unstable dead state, got {other:?}"),
+        }
+    }
+    for m in [11, 15] {
+        let scenario = Scenario::load(
+            "paper-300",
+            &sets(&[
+                &format!("bridge.hangers={m}"),
+                "bridge.eps_f=0.15",
+                "bridge.eps_a=1.5",
+            ]),
+        )
+        .unwrap();
+        let bridge = PrestressedBridge::new(&scenario).unwrap();
+        assert!(bridge.dead.hanger_forces.iter().all(|&n| n > 0.0));
+        // K_T0 positive definite: no eigenvalue below a shift far under zero.
+        let lowest = eigen::lowest_modes(bridge.tangent(), &bridge.mass, 1, -1e4)
+            .unwrap()
+            .values[0];
+        assert!(lowest > 0.0, "m = {m}: lowest ω² {lowest}");
+    }
 }

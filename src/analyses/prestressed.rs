@@ -34,8 +34,34 @@ pub struct PrestressedBridge {
 }
 
 impl PrestressedBridge {
-    /// Builds the model and finds the dead-load zero configuration.
+    /// Builds the model and finds the dead-load zero configuration, and refuses it where it
+    /// is not a stable equilibrium ([`zero_configuration::check_stable`]: a hanger in
+    /// compression, or K_T0 not positive definite), naming the variant: every later
+    /// analysis (modes, live increments, passages) starts from this state.
     pub fn new(scenario: &Scenario) -> Result<Self> {
+        let bridge = Self::equilibrium(scenario)?;
+        zero_configuration::check_stable(&bridge.model, &bridge.dead, &bridge.variant_name())?;
+        Ok(bridge)
+    }
+
+    /// The dead-load state of the scenario in words, with the parameters that make a
+    /// variant: e.g. "the dead-load zero configuration of paper-300 (m = 19, εF = 0.15, εA =
+    /// 1.5)".
+    pub fn variant_name(&self) -> String {
+        let s = &self.scenario;
+        match s.kind {
+            StructureKind::TiedArch => format!(
+                "the dead-load zero configuration of {} (m = {}, εF = {}, εA = {})",
+                s.name, s.bridge.hangers, s.bridge.eps_f, s.bridge.eps_a
+            ),
+            _ => format!("the dead-load state of {}", s.name),
+        }
+    }
+
+    /// Builds the model and finds the dead-load zero configuration without asking whether it
+    /// is stable: for checks of equilibrium alone (an unstable equilibrium is still an
+    /// equilibrium). No dynamic or incremental analysis may start from it.
+    pub fn equilibrium(scenario: &Scenario) -> Result<Self> {
         let model = Model::build(scenario);
         let assembler = Assembler::new(&model);
         let mass = assembler.mass(&model);

@@ -658,12 +658,17 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         w,
         "The paper: low εF (girder-dominated) strongly reduces the amplification; high εF (arch-dominated) \
          gives notable amplification at 0.6 ≤ ϑ ≤ 1.1 and at high speeds. Compare the MFM and NSA-C \
-         columns across εF above (NSA diverges on the literal scale as in Fig. 5). **εF = 0.05 is a \
-         finding of ours where it fails**: the dead-load Newton of the zero configuration does not \
-         converge for εF = 0.05 with the spec's derived sections (εF = 0.06 converges in two \
-         iterations): the slender ribs (I2^A = 0.05 · 2.23 m⁴) under the dead thrust are too close to \
-         a limit point for a full-load Newton from the design geometry; load stepping of the dead \
-         load is the fix (left to the core).\n"
+         columns across εF above (NSA diverges on the literal scale as in Fig. 5). **εF = 0.05 has no \
+         stable dead-load state with the spec's sections (finding)**: the whole-load Newton of the \
+         zero configuration fails there (the post-tensioning Jacobian is nearly singular at the trial \
+         stresses: smallest singular value 1.1e-14 m/Pa against 2.3e-10, so its first step asks for \
+         1.5 TPa); load stepping reaches the zero configuration, but holding every anchor at zero \
+         (eq. 1-2) then needs the end hangers in compression (hanger 1: −27 310 kN). The \
+         post-tensioning the method needs grows without bound as εF falls toward 0.05 (hanger 1: \
+         2.7 GPa at εF = 0.10, 9.0 GPa at 0.06, 18.4 GPa at 0.055, −34 GPa at 0.05, past the pole), \
+         and hanger 2 is in compression already from εF = 0.07 (−226 kN; −1 092 kN at 0.06). A cable \
+         cannot carry compression, and a compressed hanger makes K_T0 indefinite, so such a variant \
+         is refused as unstable, with the hangers named (the `fail` row).\n"
     );
     let _ = writeln!(
         w,
@@ -698,7 +703,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         .filter(|&&h| {
             plan.param_thetas.iter().any(|&t| {
                 r.get(&plan.fig13(MassModel::Mfm, t, h))
-                    .is_some_and(|o| o.diverged)
+                    .is_some_and(|o| o.failed.is_some() || o.diverged)
             })
         })
         .map(|h| h.to_string())
@@ -706,17 +711,21 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     if !bad_m.is_empty() {
         let _ = writeln!(
             w,
-            "**Defect found (open): m = {} with εF = 0.15, εA = 1.5 diverges even under MFM**, within \
-             the first 15-25 steps and at every speed. A moving force cannot destabilise a stable linear \
-             structure, so the prestressed state of these variants (or its linearised integration) is \
-             unstable; their curves are crosses, not results, until the core is fixed.\n",
+            "**m = {} with εF = 0.15, εA = 1.5 have no stable dead-load state (finding)**: holding every \
+             anchor at zero (eq. 1-2) puts hanger 2 in compression (−253 kN with m = 19, −911 kN with \
+             m = 23): the rigid knuckle passes the ribs' end moment into the girder, whose first panels \
+             get shorter as m grows, until the second anchor's share turns negative. The compressed \
+             hanger's chain of cable elements gives K_T0 negative eigenvalues (ω² = −6 930 (rad/s)² \
+             with m = 19, −41 567 with m = 23, its highest string mode), which is why every passage, \
+             even the moving force, grew without bound within 15-25 steps before these variants were \
+             refused when built (the `fail` rows, with the hangers named).\n",
             bad_m.join(", ")
         );
     }
     let _ = writeln!(w, "## What is not reproduced, and why\n");
     let _ = writeln!(
         w,
-        "- The speed scale: the paper's ϑ axis cannot be matched literally (spec \"Calibration\"); its curves look ~2.2× stretched against ours.\n- The paper's NSA at ϑ ≥ 0.76 (ours diverges there on the literal scale; NSA-C is shown beside it).\n- The 1.012 Hz mode (no such mode in this bridge).\n- The hanger DAF 1.49 (ours ≈ 1.1 on the total force; the dead share of the hangers is not given by the paper).\n- εF = 0.05 (dead-load Newton fails; see above)."
+        "- The speed scale: the paper's ϑ axis cannot be matched literally (spec \"Calibration\"); its curves look ~2.2× stretched against ours.\n- The paper's NSA at ϑ ≥ 0.76 (ours diverges there on the literal scale; NSA-C is shown beside it).\n- The 1.012 Hz mode (no such mode in this bridge).\n- The hanger DAF 1.49 (ours ≈ 1.1 on the total force; the dead share of the hangers is not given by the paper).\n- εF = 0.05 and, with εF = 0.15 and εA = 1.5, m = 19 and 23: with the spec's sections their zero configurations need compressed hangers, so they have no stable dead-load state (see above)."
     );
     s
 }

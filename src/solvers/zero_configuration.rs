@@ -16,8 +16,12 @@
 //! the trial post-tensioning: a pattern of post-tensioning that the ribs absorb by bending
 //! hardly moves the anchors, so the first full-load step asks for terapascals of
 //! post-tensioning and the static Newton cannot recover from it.
+//!
+//! [`check_stable`] then refuses a zero configuration that is not a stable equilibrium: a
+//! hanger in compression (a cable cannot carry it; its chain of cable elements has a
+//! negative initial-stress stiffness) or a tangent K_T0 that is not positive definite.
 
-use super::linear::LinearSolver;
+use super::linear::{Factorization, LinearSolver};
 use super::static_newton::{self, StaticSolution};
 use crate::assembly::Assembler;
 use crate::error::SolverError;
@@ -145,6 +149,93 @@ pub fn solve_in_steps(
             }
         }
     }
+}
+
+/// The position of hanger `h` in words: its number in its plane counted from X1 = 0 and its
+/// station.
+fn hanger_name(model: &Model, h: usize) -> String {
+    let hanger = &model.hangers[h];
+    let number = model.hangers[..h]
+        .iter()
+        .filter(|g| g.plane == hanger.plane)
+        .count()
+        + 1;
+    format!("hanger {number} at X1 = {:.2} m", hanger.x1)
+}
+
+/// Refuses a zero configuration that is not a stable equilibrium, naming the state as
+/// `what`: a hanger in compression (a cable cannot carry it, and the chain of cable elements
+/// of a compressed hanger has a negative initial-stress stiffness A S/ℓ0 < 0 across it, so
+/// K_T0 has negative eigenvalues there and any load, even a moving force, makes the
+/// response grow exponentially), or else a tangent K_T0 of the dead-load state that is not
+/// positive definite (its Cholesky factorisation fails: a member buckles under the dead
+/// load).
+pub fn check_stable(
+    model: &Model,
+    zero: &ZeroConfiguration,
+    what: &str,
+) -> Result<(), SolverError> {
+    let state = &zero.solution.state;
+    // The most compressed plane of every station, by ascending X1.
+    let per_plane = model.hangers.len() / 2;
+    let mut compressed: Vec<(usize, f64, usize)> = Vec::new();
+    for (h, hanger) in model.hangers.iter().enumerate() {
+        let n = hanger
+            .elements
+            .iter()
+            .map(|&e| state.cable_axial[e])
+            .fold(f64::INFINITY, f64::min);
+        if n > 0.0 {
+            continue;
+        }
+        let station = if per_plane > 0 { h % per_plane } else { h };
+        match compressed.iter_mut().find(|c| c.0 == station) {
+            Some(c) => {
+                c.1 = c.1.min(n);
+                c.2 += 1;
+            }
+            None => compressed.push((station, n, 1)),
+        }
+    }
+    if !compressed.is_empty() {
+        compressed.sort_by_key(|c| c.0);
+        let count: usize = compressed.iter().map(|c| c.2).sum();
+        let named: Vec<String> = compressed
+            .iter()
+            .take(4)
+            .map(|&(station, n, planes)| {
+                format!(
+                    "{}: {:.1} kN{}",
+                    hanger_name(model, station),
+                    n / 1e3,
+                    if planes > 1 {
+                        " (both planes)"
+                    } else {
+                        " (one plane)"
+                    }
+                )
+            })
+            .collect();
+        return Err(SolverError::Unstable {
+            what: what.to_string(),
+            detail: format!(
+                "{count} hanger(s) in compression ({}{}): holding every anchor at zero displacement (eq. 1-2) needs compressed hangers here, which a cable cannot carry; their negative initial-stress stiffness makes K_T0 indefinite, so even a moving force grows without bound",
+                named.join("; "),
+                if compressed.len() > named.len() {
+                    "; …"
+                } else {
+                    ""
+                }
+            ),
+        });
+    }
+    if !matches!(zero.solution.factorization, Factorization::Cholesky(_)) {
+        return Err(SolverError::Unstable {
+            what: what.to_string(),
+            detail: "its tangent stiffness K_T0 is not positive definite (its Cholesky factorisation fails) although every hanger is in tension: a member buckles under the dead load".into(),
+        });
+    }
+    Ok(())
 }
 
 /// The Newton iteration on the post-tensioning under the load `load`, from the
