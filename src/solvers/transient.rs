@@ -171,6 +171,9 @@ pub struct Growth {
     pub reference_force: f64,
     /// The largest girder |U3| of the linear static solution over its positions, m.
     pub static_deflection: f64,
+    /// Whether the load carries a moving mass (any term beyond its weight): without one, a
+    /// growth can only come from the structure itself.
+    pub moving_mass: bool,
 }
 
 impl Growth {
@@ -184,9 +187,15 @@ impl Growth {
             bridge.dead.solution.factorization.solve_in_place(&mut f);
             deflection = deflection.max(max_girder_u3(&bridge.model, &f));
         }
+        let terms = load.terms();
         Self {
             reference_force: whole.max(1.0),
             static_deflection: deflection,
+            moving_mass: terms.inertia
+                || terms.mass_flux
+                || terms.coriolis
+                || terms.centripetal
+                || terms.convective_flux,
         }
     }
 
@@ -208,11 +217,16 @@ impl Growth {
             ));
         }
         if largest > GROWTH_LIMIT * self.static_deflection {
+            let likely = if self.moving_mass {
+                "likely the centripetal term λc² acting as a compressive force beyond the loaded girder's buckling speed"
+            } else {
+                "a moving force cannot destabilise a stable structure, so the prestressed state itself must be unstable (K_T0 not positive definite)"
+            };
             return Err(diverged(
                 time,
                 step,
                 format!(
-                    "the girder displacement grows without bound ({largest:.3} m, more than {GROWTH_LIMIT} times the largest static deflection {:.3} m); likely the centripetal term λc² acting as a compressive force beyond the loaded girder's buckling speed",
+                    "the girder displacement grows without bound ({largest:.3} m, more than {GROWTH_LIMIT} times the largest static deflection {:.3} m); {likely}",
                     self.static_deflection
                 ),
             ));
@@ -636,4 +650,30 @@ fn max_girder_u3(model: &crate::model::Model, u: &[f64]) -> f64 {
         .iter()
         .map(|&k| model.node_displacement(u, k)[2].abs())
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn growth_without_a_moving_mass_blames_the_structure_not_the_centripetal_term() {
+        // A moving force cannot destabilise a stable structure: a growth under one can only
+        // mean an unstable prestressed state, and the message must say so.
+        let bridge = PrestressedBridge::new(&Scenario::load("beam", &[]).unwrap()).unwrap();
+        let model = &bridge.model;
+        let mut u = vec![0.0; model.n_equations];
+        let mid = model.girder_nodes[model.girder_nodes.len() / 2];
+        u[model.equations[mid][2].unwrap()] = 1.0;
+        for (moving_mass, says) in [(false, "prestressed state"), (true, "centripetal")] {
+            let growth = Growth {
+                reference_force: 1.0,
+                static_deflection: 0.01,
+                moving_mass,
+            };
+            let message = growth.check(model, &u, 1.0, 10).unwrap_err().to_string();
+            assert!(message.contains(says), "{message}");
+        }
+    }
 }
