@@ -187,12 +187,13 @@ enum Command {
         /// Coarse grids and mesh (CI, under a minute).
         #[arg(long)]
         quick: bool,
-        /// Solver of the parameter studies: direct-linearised, direct-full or modal.
-        #[arg(long, default_value = "direct-linearised")]
+        /// Solver of the parameter studies (Figs. 10-14): direct-linearised, direct-full or
+        /// modal.
+        #[arg(long, default_value = "modal")]
         solver: String,
-        /// Solver of Figs. 5-9 (default: the same as --solver).
-        #[arg(long)]
-        solver_fig5: Option<String>,
+        /// Solver of Figs. 5-9: direct-linearised, direct-full or modal.
+        #[arg(long, default_value = "direct-linearised")]
+        solver_fig5: String,
         /// Run nothing: draw from the cache only.
         #[arg(long)]
         cache_only: bool,
@@ -561,15 +562,12 @@ fn run(command: Command) -> Result<(), Error> {
                     InputError::invalid(
                         flag,
                         format!("`{text}`"),
-                        "direct-linearised or direct-full",
+                        "direct-linearised, direct-full or modal",
                     )
                 })
             };
             let solver = parse("--solver", &solver)?;
-            let solver_fig5 = match solver_fig5 {
-                Some(s) => parse("--solver-fig5", &s)?,
-                None => solver,
-            };
+            let solver_fig5 = parse("--solver-fig5", &solver_fig5)?;
             use std::io::IsTerminal;
             let start = std::time::Instant::now();
             let report = paper::reproduce(&paper::Options {

@@ -206,7 +206,22 @@ fn curve(
     (ok, diverged)
 }
 
-/// Adds a model's curve and its diverged crosses (y filled in by [`finish`]).
+/// Why a variant has no result, in a few words for a panel's note: the clause of the
+/// error before its details (the variant's own name left out where it says which).
+fn failure_in_brief(why: &str) -> String {
+    let clause = why.split(':').next().unwrap_or(why);
+    if clause.contains("is not a stable equilibrium") {
+        return "no stable dead-load state".into();
+    }
+    let mut brief: String = clause.chars().take(48).collect();
+    if clause.chars().count() > 48 {
+        brief.push('…');
+    }
+    format!("{brief} failed")
+}
+
+/// Adds a model's curve (where it has values) and its diverged crosses (y filled in by
+/// [`finish`]).
 fn add_curve(
     p: &mut Panel,
     label: String,
@@ -214,7 +229,9 @@ fn add_curve(
     mark: Mark,
     (ok, div): (Vec<(f64, f64)>, Vec<f64>),
 ) {
-    p.series.push(Series::new(label.clone(), colour, mark, ok));
+    if !ok.is_empty() {
+        p.series.push(Series::new(label.clone(), colour, mark, ok));
+    }
     if !div.is_empty() {
         p.series.push(Series::new(
             format!("{label}: diverged"),
@@ -714,15 +731,10 @@ fn parameter_figure(
                     .iter()
                     .find_map(|&t| r.get(&job(m, t)).and_then(|o| o.failed.clone()))
                 {
-                    let short: String = why
-                        .split(':')
-                        .next()
-                        .unwrap_or("")
-                        .chars()
-                        .take(40)
-                        .collect();
-                    p.notes
-                        .push(format!("{label}: no result ({short} failed, see REPORT)"));
+                    p.notes.push(format!(
+                        "{label}: no result ({}, see REPORT)",
+                        failure_in_brief(&why)
+                    ));
                 }
                 let c = curve(r, thetas, |t| job(m, t), *value);
                 add_curve(&mut p, label.clone(), colour, Mark::nth(i), c);

@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 
 /// Bump when a change of the code changes results (part of every cache key, with the
 /// crate version).
-pub const CACHE_SCHEMA: u32 = 1;
+pub const CACHE_SCHEMA: u32 = 2;
 
 /// How a passage is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -148,9 +148,14 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     );
     let _ = writeln!(
         w,
-        "Solvers: Figs. 5-9 `{}`, Figs. 10-14 `{}` (direct sparse LU; `direct-linearised` freezes \
-         the tangent at the prestressed state, `direct-full` is Newton on the full tangent in \
-         every step). The speed is the paper's ϑ of eq. 13 read literally, c = {:.1} ϑ m/s; every \
+        "Solvers: Figs. 5-9 `{}`, Figs. 10-14 `{}` (`direct-linearised`: the whole model by sparse \
+         LU with the tangent frozen at the prestressed state; `direct-full`: Newton on the full \
+         tangent in every step; `modal`: superposition of the prestressed modes below 6 f6 with the \
+         static correction, linearised, the default of the parameter studies so that the whole \
+         reproduction runs in minutes; its agreement with `direct-linearised` on every passage of \
+         Figs. 10-14 is measured in the README's \"Reproducing the paper\": within 1.4 % below \
+         ϑ = 0.7, and far apart only where NSA and NSA-C are past the moving mass's stability \
+         limit). The speed is the paper's ϑ of eq. 13 read literally, c = {:.1} ϑ m/s; every \
          plot also marks α = c/(2 f1 L) = {:.3} ϑ along its top edge. Nothing is rescaled.\n",
         plan.solver_fig5.name(),
         plan.solver.name(),
@@ -604,6 +609,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
             }
         }
         let _ = writeln!(w, "{head}\n{rule}");
+        let mut failures = Vec::new();
         for (i, v) in values.iter().enumerate() {
             let f1 = plan.thetas.iter().find_map(|&t| {
                 r.get(&job(i, MassModel::Mfm, t))
@@ -636,8 +642,12 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
             }
             let _ = writeln!(w, "{row}");
             if let Some(f) = failed {
-                let _ = writeln!(w, "\n{label} = {v}: {f}\n");
+                failures.push(format!("{label} = {v}: {f}"));
             }
+        }
+        let _ = writeln!(w);
+        for f in failures {
+            let _ = writeln!(w, "- {f}");
         }
         let _ = writeln!(w);
     };
