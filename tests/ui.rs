@@ -308,6 +308,53 @@ fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     h.snapshot("daf_curve_hslm_a3");
 }
 
+/// Presses "run this train" once the frames after a change of its text are drawn.
+fn run_this_train(h: &mut Harness<'static, TiedArchApp>) {
+    h.run_steps(2);
+    h.get_by_label("run this train").click();
+    h.run_steps(2);
+}
+
+#[test]
+fn a_train_of_the_users_runs_from_its_toml_and_a_bad_one_is_refused_naming_the_field() {
+    let mut h = harness();
+    h.get_by_label("your train").click();
+    // Until the header's opening animation has settled, so that the button stays put.
+    h.run();
+    // A wrong field: refused with the field named, nothing sent, the load unchanged.
+    h.state_mut().user_train.text = "[[axle]]\nposition = 0.0\nload = -250e3\n".into();
+    run_this_train(&mut h);
+    let error = h.state().user_train.error.clone().expect("a refused train");
+    assert!(error.contains("axle[0].load"), "{error}");
+    h.get_by_label_contains(&error);
+    assert!(!was_sent(
+        &h,
+        |c| matches!(c, Command::SetRun(s) if matches!(s.load, LoadChoice::User(_)))
+    ));
+    // Two axles 3 m apart, the second with its own mass: the passage runs them.
+    h.state_mut().user_train.text =
+        "[[axle]]\nposition = 0.0\nload = 200e3\n\n[[axle]]\nposition = 3.0\nload = 100e3\nmass = 2e4\n".into();
+    run_this_train(&mut h);
+    assert_eq!(h.state().user_train.error, None);
+    let train = Train::from_toml("your train", "test", &h.state().user_train.text).unwrap();
+    assert_eq!(train.axles.len(), 2);
+    assert_eq!(train.axles[1].mass, Some(2e4));
+    let snap = h.state().solver.wait_for(WAIT, |s| {
+        matches!(&s.settings.load, LoadChoice::User(t) if **t == train)
+            && s.status == RunStatus::Paused
+    });
+    assert!(
+        (snap.strip_length - 3.0).abs() < 1e-9,
+        "{}",
+        snap.strip_length
+    );
+    step_to(&mut h, snap.end_time + 1.0);
+    let snap = h.state().solver.latest();
+    assert_eq!(snap.status, RunStatus::Finished);
+    let point = snap.daf_curve.first().copied().expect("a DAF point");
+    assert!(point.daf.is_finite() && point.daf > 0.9, "{point:?}");
+}
+
 #[test]
 fn the_code_check_runs_an_envelope_and_names_what_governs() {
     let mut h = harness();

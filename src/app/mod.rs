@@ -197,6 +197,8 @@ pub struct TiedArchApp {
     pub panel: panels::PanelState,
     /// The code check tab (envelope of code trains, verdict).
     pub code_check: code_check::CodeCheck,
+    /// The user's train being written in the Load panel (kept across scenarios).
+    pub user_train: load_choice::UserTrain,
     settings: RunSettings,
     playback_rate: f64,
     geometry: Option<GeometryCache>,
@@ -213,7 +215,7 @@ impl TiedArchApp {
         let ctx = cc.egui_ctx.clone();
         let solver = SolverHandle::spawn(
             options.scenario.clone(),
-            options.settings,
+            options.settings.clone(),
             options.autoplay,
             Box::new(move || ctx.request_repaint()),
         )?;
@@ -246,6 +248,7 @@ impl TiedArchApp {
             stats: FrameStats::default(),
             panel: panels::PanelState::new(&options.scenario),
             code_check: code_check::CodeCheck::default(),
+            user_train: load_choice::UserTrain::default(),
             settings: options.settings,
             playback_rate: solver::DEFAULT_PLAYBACK_RATE,
             geometry: None,
@@ -258,13 +261,13 @@ impl TiedArchApp {
 
     /// The run settings the UI holds (what it last sent).
     pub fn settings(&self) -> RunSettings {
-        self.settings
+        self.settings.clone()
     }
 
     /// Sends new run settings (restarts the run from the dead-load state).
     pub fn set_settings(&mut self, settings: RunSettings) {
         if settings != self.settings {
-            self.settings = settings;
+            self.settings = settings.clone();
             self.solver.send(solver::Command::SetRun(settings));
         }
     }

@@ -2,7 +2,7 @@
 //! against the key table before they are sent), speed, mass model and its terms, playback.
 
 use super::TiedArchApp;
-use super::load_choice::LoadChoice;
+use super::load_choice::{LoadChoice, USER_TRAIN_NAME};
 use super::model_choice::{MassModel, TERM_INFO, label};
 use super::solver::{Command, RunStatus, Snapshot};
 use crate::render::camera::ViewPreset;
@@ -232,14 +232,38 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         .selected_text(settings.load.label())
         .show_ui(ui, |ui| {
             for choice in LoadChoice::all() {
-                ui.selectable_value(&mut settings.load, choice, choice.label());
+                let label = choice.label();
+                ui.selectable_value(&mut settings.load, choice, label);
             }
         })
         .response
         .on_hover_text(
             "The paper's uniform strip, or a code train as axle loads: LM71 (EN 1991-2 6.3.2) \
-             and HSLM-A1 … A10 (Annex E); the mass models apply to the axles' masses",
+             and HSLM-A1 … A10 (Annex E), or your own train below; the mass models apply to \
+             the axles' masses",
         );
+    egui::CollapsingHeader::new(USER_TRAIN_NAME).show(ui, |ui| {
+        let label = ui.small(
+            "your train's [[axle]] tables: position (m behind the front), load (N), mass (kg, \
+             optional)",
+        );
+        let editor = &mut app.user_train;
+        ui.add(
+            egui::TextEdit::multiline(&mut editor.text)
+                .code_editor()
+                .desired_rows(6)
+                .desired_width(f32::INFINITY),
+        )
+        .labelled_by(label.id);
+        if ui.button("run this train").clicked()
+            && let Some(choice) = editor.parse()
+        {
+            settings.load = choice;
+        }
+        if let Some(e) = &editor.error {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+    });
     if settings.load != LoadChoice::Strip {
         ui.small(format!("train length {:.1} m", snap.strip_length));
     }

@@ -46,7 +46,7 @@ pub const DEFAULT_THETA: f64 = 0.38;
 pub const MODE_COUNT: usize = 12;
 
 /// The run's settings that the user picks.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
     /// Mass model preset.
     pub model: MassModel,
@@ -723,7 +723,7 @@ impl Companion {
                 let s = RunSettings {
                     model,
                     terms: model.terms(),
-                    ..*settings
+                    ..settings.clone()
                 };
                 Passage::new(Arc::clone(bridge), facts, &s)
                     .ok()
@@ -1118,7 +1118,7 @@ impl Worker {
                 terms: model.terms(),
                 theta,
                 linearised: self.settings.linearised,
-                load: self.settings.load,
+                load: self.settings.load.clone(),
             };
             if let Ok(run) = Passage::new(bridge, facts, &settings) {
                 self.sweep_run = Some((model, theta, run));
@@ -1160,7 +1160,7 @@ impl Worker {
         self.steps_since_publish = 0;
         self.last_publish = now;
         let s = &mut self.snapshot;
-        s.settings = self.settings;
+        s.settings = self.settings.clone();
         s.playback_rate = self.rate;
         s.comparing = self.compare;
         s.comparison = Arc::new(self.companions.iter().map(Companion::track).collect());
