@@ -134,6 +134,19 @@ fn compressed_string_eigenvalue(n: usize, h: f64, mu: f64, force: f64) -> f64 {
     (force / h) * (2.0 - 2.0 * c) / (mu * h / 12.0 * (10.0 + 2.0 * c))
 }
 
+/// paper-300 with `m` hangers per plane and the paper's εF = 0.15, εA = 1.5 (Figs. 13-14).
+fn hanger_variant(m: usize) -> Scenario {
+    Scenario::load(
+        "paper-300",
+        &sets(&[
+            &format!("bridge.hangers={m}"),
+            "bridge.eps_f=0.15",
+            "bridge.eps_a=1.5",
+        ]),
+    )
+    .unwrap()
+}
+
 #[test]
 fn hanger_variants_with_a_compressed_hanger_are_refused_and_the_others_are_stable() {
     // Figs. 13-14 (εF = 0.15, εA = 1.5): with m = 19 and 23 the rigid knuckle's end moment
@@ -142,15 +155,7 @@ fn hanger_variants_with_a_compressed_hanger_are_refused_and_the_others_are_stabl
     // (checked against the discrete string's closed form), so every moving load diverged
     // within a few steps; it must be refused instead. m = 11 and 15 stay stable.
     for (m, station) in [(19, 30.0), (23, 25.0)] {
-        let scenario = Scenario::load(
-            "paper-300",
-            &sets(&[
-                &format!("bridge.hangers={m}"),
-                "bridge.eps_f=0.15",
-                "bridge.eps_a=1.5",
-            ]),
-        )
-        .unwrap();
+        let scenario = hanger_variant(m);
         let bridge = PrestressedBridge::equilibrium(&scenario).unwrap();
         let hanger = &bridge.model.hangers[1];
         assert!((hanger.x1 - station).abs() < 1e-9);
@@ -187,15 +192,7 @@ fn hanger_variants_with_a_compressed_hanger_are_refused_and_the_others_are_stabl
         }
     }
     for m in [11, 15] {
-        let scenario = Scenario::load(
-            "paper-300",
-            &sets(&[
-                &format!("bridge.hangers={m}"),
-                "bridge.eps_f=0.15",
-                "bridge.eps_a=1.5",
-            ]),
-        )
-        .unwrap();
+        let scenario = hanger_variant(m);
         let bridge = PrestressedBridge::new(&scenario).unwrap();
         assert!(bridge.dead.hanger_forces.iter().all(|&n| n > 0.0));
         // K_T0 positive definite: no eigenvalue below a shift far under zero.

@@ -38,6 +38,14 @@ pub struct Terms {
     pub convective_flux: bool,
 }
 
+impl Terms {
+    /// Whether any term beyond the weight is kept: the load then carries a moving mass
+    /// (its matrices M_ns, C_ns, K_ns enter the balance).
+    pub fn moves_mass(&self) -> bool {
+        self.inertia || self.mass_flux || self.coriolis || self.centripetal || self.convective_flux
+    }
+}
+
 /// The moving-load models: the paper's three and the consistent moving mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MassModel {

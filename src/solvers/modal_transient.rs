@@ -495,14 +495,7 @@ impl ModalTransient {
             residual[i] -= am[i] + c * vm[i] + w2 * qm[i];
             diagonal[i] = c_m + c_c * c + c_k * w2;
         }
-        let moving_mass = loads.iter().any(|l| {
-            l.mass
-                .iter()
-                .chain(l.damping.iter())
-                .chain(l.stiffness.iter())
-                .any(|x| *x != 0.0)
-        });
-        let correction = if moving_mass {
+        let correction = if self.growth.moving_mass {
             // Σ_e P_eᵀ E_e P_e as one product: the rows of every loaded element's P_e on
             // the degrees of freedom its E_e touches, stacked, against E_e P_e on those.
             let mut touched = Vec::with_capacity(loads.len());

@@ -187,15 +187,10 @@ impl Growth {
             bridge.dead.solution.factorization.solve_in_place(&mut f);
             deflection = deflection.max(max_girder_u3(&bridge.model, &f));
         }
-        let terms = load.terms();
         Self {
             reference_force: whole.max(1.0),
             static_deflection: deflection,
-            moving_mass: terms.inertia
-                || terms.mass_flux
-                || terms.coriolis
-                || terms.centripetal
-                || terms.convective_flux,
+            moving_mass: load.terms().moves_mass(),
         }
     }
 
