@@ -43,7 +43,7 @@ pub struct Sample {
 
 /// A linear functional of the equation vector, Σ c · q[equation].
 #[derive(Debug, Clone, Default)]
-struct Probe(Vec<(usize, f64)>);
+pub struct Probe(Vec<(usize, f64)>);
 
 impl Probe {
     /// The local-displacement combination `row` of a beam element, Σ_i row_i · q_local,i,
@@ -68,49 +68,50 @@ impl Probe {
         Self(rows.swap_remove(dof))
     }
 
-    fn read(&self, q: &[f64]) -> f64 {
+    /// Global translation `i` (0-5) of a cable element's two ends.
+    fn of_cable(model: &Model, element: usize, i: usize) -> Self {
+        let s = &model.cable_scatter[element];
+        Self(
+            s.equations
+                .iter()
+                .enumerate()
+                .map(|(j, &e)| (e, s.map[(i, j)]))
+                .filter(|&(_, c)| c != 0.0)
+                .collect(),
+        )
+    }
+
+    /// The functional's value at the equation vector `q`.
+    pub fn read(&self, q: &[f64]) -> f64 {
         self.0.iter().map(|&(e, c)| c * q[e]).sum()
     }
-}
 
-/// What [`measure`] reads of a beam element: M2 at its midpoint, and the local slopes u′,
-/// v′, w′ at the Gauss points of its mean axial strain with their dead-load values.
-#[derive(Debug, Clone)]
-struct BeamProbe {
-    element: usize,
-    m2: Probe,
-    slopes: Vec<(f64, [Probe; 3], [f64; 3])>,
-}
-
-impl BeamProbe {
-    fn new(model: &Model, element: usize, dead: &[f64]) -> Self {
-        let b = &model.beams[element];
-        let mid = BeamShape::at(0.5, b.length);
-        let slopes = gauss_01(3)
-            .iter()
-            .map(|&(xi, w)| {
-                let s = BeamShape::at(xi, b.length);
-                let p = [&s.u_x, &s.v_x, &s.w_x].map(|r| Probe::of_beam(model, element, r));
-                let d = [0, 1, 2].map(|k| p[k].read(dead));
-                (w, p, d)
-            })
-            .collect();
-        Self {
-            element,
-            m2: Probe::of_beam(model, element, &(b.section.e * b.section.i_y * mid.w_xx)),
-            slopes,
-        }
+    /// The (equation, coefficient) pairs.
+    pub fn terms(&self) -> &[(usize, f64)] {
+        &self.0
     }
+}
 
-    /// The live axial force: EA ε̄ of the total slopes (eq. of [`beam::axial_force`]) less
-    /// the dead-load state's.
-    fn live_axial_force(&self, model: &Model, u: &[f64], dead_axial: f64) -> f64 {
+/// The Gauss points of a beam element's mean axial strain: weight, and the dead-load local
+/// slopes u′, v′, w′ there.
+#[derive(Debug, Clone)]
+struct AxialStrain {
+    element: usize,
+    points: Vec<(f64, [f64; 3])>,
+}
+
+impl AxialStrain {
+    /// The live axial force from the live slopes `slopes` (u′, v′, w′ at each Gauss point,
+    /// in order): EA ε̄ of the total slopes (eq. of [`beam::axial_force`]) less the
+    /// dead-load state's.
+    fn live_axial_force(&self, model: &Model, slopes: &[f64], dead_axial: f64) -> f64 {
         let section = &model.beams[self.element].section;
         let eps: f64 = self
-            .slopes
+            .points
             .iter()
-            .map(|(w, p, d)| {
-                let [ux, vx, wx] = [0, 1, 2].map(|k| d[k] + p[k].read(u));
+            .zip(slopes.chunks_exact(3))
+            .map(|((w, d), live)| {
+                let [ux, vx, wx] = [0, 1, 2].map(|k| d[k] + live[k]);
                 w * beam::green_strain(ux, vx, wx)
             })
             .sum();
@@ -118,16 +119,28 @@ impl BeamProbe {
     }
 }
 
+/// Rows per beam element in [`Probes::displacement`]: M2 at its midpoint, then u′, v′, w′
+/// at each of the three Gauss points of its mean axial strain.
+const BEAM_ROWS: usize = 10;
+/// Rows per hanger: the global translations of its bottom element's two ends.
+const HANGER_ROWS: usize = 6;
+
 /// Everything [`measure`] reads, as linear functionals of the equation vector built once
 /// per bridge: a step's record then costs a few dot products per element instead of
-/// gathering and transforming every element's displacements.
+/// gathering and transforming every element's displacements. The functionals are also
+/// what a reduced model projects on its modes ([`crate::solvers::reduced`]): a record is
+/// [`Probes::sample`] of their values, however they were obtained.
 #[derive(Debug, Clone)]
 pub struct Probes {
-    girder_u3: [Probe; 2],
-    girder_a3: Vec<Probe>,
-    crown: Vec<Probe>,
-    girder: Vec<BeamProbe>,
-    ribs: Vec<BeamProbe>,
+    /// Of the displacement, in this order: girder U3 at 0.5 L and 0.75 L, the crown nodes'
+    /// U3, [`BEAM_ROWS`] per girder element, the same per rib element (rib 0, then rib 1),
+    /// [`HANGER_ROWS`] per hanger.
+    pub displacement: Vec<Probe>,
+    /// Of the acceleration: girder U3 at 0.5 L and 0.75 L, then every girder node's U3.
+    pub acceleration: Vec<Probe>,
+    crown: usize,
+    girder: Vec<AxialStrain>,
+    ribs: Vec<AxialStrain>,
     /// Per hanger: its bottom element and that element's dead-load end displacements.
     hangers: Vec<(usize, cable::Vec6)>,
 }
@@ -140,34 +153,143 @@ impl Probes {
             let (e, xi) = model.girder_element_at(x1);
             Probe::of_beam(model, e, &BeamShape::at(xi, model.beams[e].length).w)
         };
-        let beams = |elements: &mut dyn Iterator<Item = &usize>| {
-            elements.map(|&e| BeamProbe::new(model, e, dead)).collect()
+        // The girder's local z is X3.
+        let girder_u3 = [u3_at(0.5 * span), u3_at(0.75 * span)];
+        let crown: Vec<Probe> = model
+            .crown_nodes()
+            .iter()
+            .map(|&n| Probe::of_node(model, n, 2))
+            .collect();
+        let mut displacement: Vec<Probe> = girder_u3
+            .iter()
+            .cloned()
+            .chain(crown.iter().cloned())
+            .collect();
+        let mut beams = |elements: &mut dyn Iterator<Item = &usize>| -> Vec<AxialStrain> {
+            elements
+                .map(|&element| {
+                    let b = &model.beams[element];
+                    let mid = BeamShape::at(0.5, b.length);
+                    displacement.push(Probe::of_beam(
+                        model,
+                        element,
+                        &(b.section.e * b.section.i_y * mid.w_xx),
+                    ));
+                    let points = gauss_01(3)
+                        .iter()
+                        .map(|&(xi, w)| {
+                            let s = BeamShape::at(xi, b.length);
+                            let p =
+                                [&s.u_x, &s.v_x, &s.w_x].map(|r| Probe::of_beam(model, element, r));
+                            let d = [0, 1, 2].map(|k| p[k].read(dead));
+                            displacement.extend(p);
+                            (w, d)
+                        })
+                        .collect();
+                    AxialStrain { element, points }
+                })
+                .collect()
         };
+        let girder = beams(&mut model.girder_elements.iter());
+        let ribs = beams(&mut model.rib_elements.iter().flatten());
+        let hangers = model
+            .hangers
+            .iter()
+            .map(|h| {
+                let e = h.elements[0];
+                displacement.extend((0..HANGER_ROWS).map(|i| Probe::of_cable(model, e, i)));
+                (e, model.cable_displacements(e, dead))
+            })
+            .collect();
+        let acceleration = girder_u3
+            .into_iter()
+            .chain(
+                model
+                    .girder_nodes
+                    .iter()
+                    .map(|&n| Probe::of_node(model, n, 2)),
+            )
+            .collect();
         Self {
-            // The girder's local z is X3.
-            girder_u3: [u3_at(0.5 * span), u3_at(0.75 * span)],
-            girder_a3: model
-                .girder_nodes
+            displacement,
+            acceleration,
+            crown: crown.len(),
+            girder,
+            ribs,
+            hangers,
+        }
+    }
+
+    /// The values of `probes` at the equation vector `q`.
+    pub fn read(probes: &[Probe], q: &[f64]) -> Vec<f64> {
+        probes.iter().map(|p| p.read(q)).collect()
+    }
+
+    /// The responses from the values of [`Self::displacement`] (`d`, live) and of
+    /// [`Self::acceleration`] (`a`): the axial forces through Green's strain of the total
+    /// slopes, the hanger forces through the cable's large-deformation response.
+    pub fn sample(
+        &self,
+        bridge: &PrestressedBridge,
+        d: &[f64],
+        a: &[f64],
+        time: f64,
+        front: f64,
+    ) -> Sample {
+        let model = &bridge.model;
+        let beam_axial = &bridge.dead.solution.state.beam_axial;
+        let (girder_rows, rest) = d[2 + self.crown..].split_at(BEAM_ROWS * self.girder.len());
+        let (rib_rows, hanger_rows) = rest.split_at(BEAM_ROWS * self.ribs.len());
+        let beams = |facts: &[AxialStrain], rows: &[f64]| -> (Vec<f64>, Vec<f64>) {
+            facts
                 .iter()
-                .map(|&n| Probe::of_node(model, n, 2))
-                .collect(),
-            crown: model
-                .crown_nodes()
-                .iter()
-                .map(|&n| Probe::of_node(model, n, 2))
-                .collect(),
-            girder: beams(&mut model.girder_elements.iter()),
-            ribs: beams(&mut model.rib_elements.iter().flatten()),
-            hangers: model
-                .hangers
-                .iter()
-                .map(|h| {
+                .zip(rows.chunks_exact(BEAM_ROWS))
+                .map(|(f, r)| {
                     (
-                        h.elements[0],
-                        model.cable_displacements(h.elements[0], dead),
+                        r[0],
+                        f.live_axial_force(model, &r[1..], beam_axial[f.element]),
                     )
                 })
-                .collect(),
+                .unzip()
+        };
+        let (girder_m2, girder_n) = beams(&self.girder, girder_rows);
+        let (rib_m2, rib_n) = beams(&self.ribs, rib_rows);
+        let hanger_n = self
+            .hangers
+            .iter()
+            .zip(hanger_rows.chunks_exact(HANGER_ROWS))
+            .map(|(&(e, dead), live)| {
+                let el = &model.cables[e];
+                let total = dead + cable::Vec6::from_column_slice(live);
+                cable::response(
+                    &el.section,
+                    &el.chord,
+                    bridge.dead.prestress[el.hanger],
+                    &total,
+                )
+                .axial_force
+            })
+            .collect();
+        let crown = &d[2..2 + self.crown];
+        let arch_u3_crown = if crown.is_empty() {
+            0.0
+        } else {
+            crown.iter().sum::<f64>() / crown.len() as f64
+        };
+        Sample {
+            time,
+            front,
+            girder_u3_050: d[0],
+            girder_u3_075: d[1],
+            girder_a3_050: a[0],
+            girder_a3_075: a[1],
+            girder_a3: a[2..].to_vec(),
+            arch_u3_crown,
+            girder_m2,
+            girder_n,
+            rib_m2,
+            rib_n,
+            hanger_n,
         }
     }
 }
@@ -175,43 +297,14 @@ impl Probes {
 /// Measures the responses at the live displacement `u` and acceleration `a` (relative to
 /// the dead-load state).
 pub fn measure(bridge: &PrestressedBridge, u: &[f64], a: &[f64], time: f64, front: f64) -> Sample {
-    let model = &bridge.model;
     let probes = &bridge.probes;
-    let beam_axial = &bridge.dead.solution.state.beam_axial;
-    let live_n = |p: &BeamProbe| p.live_axial_force(model, u, beam_axial[p.element]);
-    let hanger_n = |&(e, dead): &(usize, cable::Vec6)| {
-        let el = &model.cables[e];
-        let total = dead + model.cable_displacements(e, u);
-        cable::response(
-            &el.section,
-            &el.chord,
-            bridge.dead.prestress[el.hanger],
-            &total,
-        )
-        .axial_force
-    };
-    let crown = &probes.crown;
-    let arch_u3_crown = if crown.is_empty() {
-        0.0
-    } else {
-        crown.iter().map(|p| p.read(u)).sum::<f64>() / crown.len() as f64
-    };
-    let [u3_050, u3_075] = &probes.girder_u3;
-    Sample {
+    probes.sample(
+        bridge,
+        &Probes::read(&probes.displacement, u),
+        &Probes::read(&probes.acceleration, a),
         time,
         front,
-        girder_u3_050: u3_050.read(u),
-        girder_u3_075: u3_075.read(u),
-        girder_a3_050: u3_050.read(a),
-        girder_a3_075: u3_075.read(a),
-        girder_a3: probes.girder_a3.iter().map(|p| p.read(a)).collect(),
-        arch_u3_crown,
-        girder_m2: probes.girder.iter().map(|p| p.m2.read(u)).collect(),
-        girder_n: probes.girder.iter().map(live_n).collect(),
-        rib_m2: probes.ribs.iter().map(|p| p.m2.read(u)).collect(),
-        rib_n: probes.ribs.iter().map(live_n).collect(),
-        hanger_n: probes.hangers.iter().map(hanger_n).collect(),
-    }
+    )
 }
 
 /// X1 of the midpoint of every girder element, then every rib element (rib 0, rib 1), for
