@@ -8,10 +8,11 @@ use tiedarch::analyses::passage::{self, ModalFacts};
 use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::assembly::Assembler;
 use tiedarch::loads::moving_strip::MassModel;
+use tiedarch::loads::trains::Train;
 use tiedarch::model::Model;
 use tiedarch::scenario::{Method, Scenario};
 use tiedarch::solvers::linear::LinearSolver;
-use tiedarch::solvers::modal_transient::{self, ModalBasis};
+use tiedarch::solvers::reduced::{self, ReducedModel};
 use tiedarch::solvers::transient::{Transient, TransientSettings};
 
 fn core(c: &mut Criterion) {
@@ -94,36 +95,51 @@ fn transit(c: &mut Criterion) {
     }
 }
 
-fn modal(c: &mut Criterion) {
-    // A whole linearised passage of paper-300, MFM at ϑ = 0.38 (the quasi-static reference,
-    // DAFs and spectrum included): the direct solver against modal superposition on the
-    // default basis (computed once beforehand, as in a sweep), and the basis itself.
+fn reduced(c: &mut Criterion) {
+    // Whole linearised passages of paper-300 (the quasi-static reference, DAFs and spectrum
+    // included): the reduced model itself, then one passage of each model on it (built
+    // once beforehand, as in a sweep), the strip at ϑ = 0.38 and HSLM-A1 at 300 km/h, and
+    // the direct linearised solver for scale.
     let scenario = Scenario::load("paper-300", &[]).unwrap();
     let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap());
     let facts = ModalFacts::of(&bridge).unwrap();
     let speed = 0.38 * bridge.properties.as_ref().unwrap().speed_scale;
-    let settings = |method: Method| {
-        let mut s = TransientSettings::strip(&bridge, MassModel::Mfm.terms(), speed, 1.0, true);
-        s.method = method;
-        s
+    let hslm = Train::hslm_a(1, scenario.steel.gravity).unwrap();
+    let strip = |model: MassModel, method: Method| TransientSettings {
+        method,
+        ..TransientSettings::strip(&bridge, model.terms(), speed, 1.0, true)
     };
-    let cutoff = modal_transient::cutoff_hz(&settings(Method::Modal), facts.rule);
-    c.bench_function("paper-300 modal basis (modes below 6 f6)", |b| {
-        b.iter(|| ModalBasis::new(black_box(&bridge), cutoff).unwrap())
+    let train = |model: MassModel| TransientSettings {
+        method: Method::Modal,
+        ..TransientSettings::train(&bridge, &hslm, model.terms(), 300.0 / 3.6, true)
+    };
+    let cutoff = reduced::cutoff_hz(&strip(MassModel::Mfm, Method::Modal), facts.rule);
+    c.bench_function("paper-300 reduced model (modes below 6 f6, tables)", |b| {
+        b.iter(|| ReducedModel::new(black_box(&bridge), cutoff).unwrap())
     });
-    facts.basis(&bridge, cutoff).unwrap();
-    for method in [Method::Direct, Method::Modal] {
-        let name = format!(
-            "paper-300 mfm passage theta 0.38, linearised, {}",
-            method.name()
-        );
+    facts.reduced(&bridge, cutoff).unwrap();
+    let mut passage = |name: String, settings: TransientSettings| {
         c.bench_function(&name, |b| {
             b.iter(|| {
-                passage::run(Arc::clone(&bridge), &facts, settings(method), &|| false)
+                passage::run(Arc::clone(&bridge), &facts, settings.clone(), &|| false)
                     .unwrap()
                     .steps
             })
         });
+    };
+    passage(
+        "paper-300 mfm strip theta 0.38, direct linearised".into(),
+        strip(MassModel::Mfm, Method::Direct),
+    );
+    for model in MassModel::ALL {
+        passage(
+            format!("paper-300 {} strip theta 0.38, reduced", model.name()),
+            strip(model, Method::Modal),
+        );
+        passage(
+            format!("paper-300 {} hslm-a1 300 km/h, reduced", model.name()),
+            train(model),
+        );
     }
 }
 
@@ -138,8 +154,8 @@ criterion_group! {
     targets = transit
 }
 criterion_group! {
-    name = modal_passages;
+    name = reduced_passages;
     config = Criterion::default().sample_size(10);
-    targets = modal
+    targets = reduced
 }
-criterion_main!(benches, transits, modal_passages);
+criterion_main!(benches, transits, reduced_passages);

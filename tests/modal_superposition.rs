@@ -12,7 +12,7 @@ use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::modal_transient::{ModalBasis, ModalTransient, RECOVERY_BLOCK};
+use tiedarch::solvers::reduced::{RECOVERY_BLOCK, ReducedModel, ReducedTransient};
 use tiedarch::solvers::transient::{StepOutcome, TransientSettings};
 
 fn beam(sets: &[&str]) -> Variant {
@@ -117,8 +117,11 @@ fn all_modes_reproduce_the_direct_solver_and_fewer_converge_to_it() {
     // on) approach that as the cut-off rises.
     let v = beam(&[]);
     let n = v.bridge.model.n_equations;
-    let everything = ModalBasis::new(&v.bridge, 1e6).unwrap();
-    assert_eq!(everything.len(), n, "all {n} modes lie below 1 MHz");
+    let everything = ReducedModel::new(&v.bridge, 1e6).unwrap();
+    assert_eq!(
+        everything.modes_below_cutoff, n,
+        "all {n} modes lie below 1 MHz"
+    );
     let direct = dafs(&v, MassModel::Sa, 0.5, 0.5, Method::Direct);
     let mut errors = Vec::new();
     for cutoff in [5.0, 20.0, 100.0, 1e6] {
@@ -148,14 +151,14 @@ fn bad_cutoffs_and_the_full_tangent_are_refused() {
     }
     let v = beam(&[]);
     for bad in [0.0, -2.0, f64::NAN] {
-        let e = ModalBasis::new(&v.bridge, bad).unwrap_err();
+        let e = ReducedModel::new(&v.bridge, bad).unwrap_err();
         assert!(
             matches!(&e, Error::Input(InputError::InvalidValue { key, .. }) if key == "run.modal_cutoff_hz"),
             "{e}"
         );
     }
     // Below the first mode nothing is left to superpose.
-    let e = ModalBasis::new(&v.bridge, 0.1 * v.facts.first_vertical_hz).unwrap_err();
+    let e = ReducedModel::new(&v.bridge, 0.1 * v.facts.first_vertical_hz).unwrap_err();
     assert!(e.to_string().contains("above the first mode"), "{e}");
     let e = Method::parse("exact").unwrap_err();
     assert!(e.to_string().contains("one of direct, modal"), "{e}");
@@ -163,9 +166,9 @@ fn bad_cutoffs_and_the_full_tangent_are_refused() {
     let mut settings =
         TransientSettings::strip(&v.bridge, MassModel::Mfm.terms(), 10.0, 1.0, false);
     settings.method = Method::Modal;
-    let basis = Arc::new(ModalBasis::new(&v.bridge, 50.0).unwrap());
-    let e = ModalTransient::new(Arc::clone(&v.bridge), settings, v.facts.rule, basis, true)
-        .unwrap_err();
+    let reduced = Arc::new(ReducedModel::new(&v.bridge, 50.0).unwrap());
+    let e =
+        ReducedTransient::new(Arc::clone(&v.bridge), settings, v.facts.rule, reduced).unwrap_err();
     assert!(e.to_string().contains("run.method"), "{e}");
 }
 

@@ -8,7 +8,6 @@ use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::modal_transient::ModalTransient;
 use tiedarch::solvers::transient::TransientSettings;
 
 fn dafs(v: &Variant, model: MassModel, theta: f64, linearised: bool) -> (Dafs, f64) {
@@ -223,30 +222,6 @@ fn modal_superposition_converges_with_the_number_of_modes() {
             d.map(|x| (1e5 * x).round() / 1e3)
         );
         errors.push(largest(d));
-        // The same basis without the static correction.
-        let speed = 0.38 * v.bridge.properties.as_ref().unwrap().speed_scale;
-        let mut settings =
-            TransientSettings::strip(&v.bridge, MassModel::Mfm.terms(), speed, 1.0, true);
-        settings.method = Method::Modal;
-        let basis = v.facts.basis(&v.bridge, cutoff).unwrap();
-        let bare = ModalTransient::new(Arc::clone(&v.bridge), settings, v.facts.rule, basis, false)
-            .unwrap();
-        let start = web_time::Instant::now();
-        let bare = passage::drive(
-            Arc::clone(&v.bridge),
-            &v.facts,
-            Box::new(bare),
-            true,
-            start,
-            &|| false,
-        )
-        .unwrap();
-        let d = differences(&direct, bare.dafs.as_ref().unwrap());
-        println!(
-            "  without the static correction: largest {:.3} % ({:?})",
-            100.0 * largest(d),
-            d.map(|x| (1e5 * x).round() / 1e3)
-        );
     }
     assert!(errors[0] < errors[2], "no convergence: {errors:?}");
     assert!(errors[0] < 2.5e-3, "5 Hz: {:.3} %", 100.0 * errors[0]);

@@ -20,7 +20,7 @@ use crate::error::{Error, InputError, SolverError};
 use crate::loads::moving_strip::MassModel;
 use crate::loads::trains::Train;
 use crate::scenario::Method;
-use crate::solvers::modal_transient;
+use crate::solvers::reduced;
 use crate::solvers::transient::TransientSettings;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -224,8 +224,8 @@ pub fn run_point(
         method: spec.method,
         ..TransientSettings::train(&variant.bridge, train, spec.model.terms(), speed, true)
     };
-    let cutoff = (spec.method == Method::Modal)
-        .then(|| modal_transient::cutoff_hz(&settings, variant.facts.rule));
+    let cutoff =
+        (spec.method == Method::Modal).then(|| reduced::cutoff_hz(&settings, variant.facts.rule));
     let mut stepper = variant.facts.stepper(&variant.bridge, settings)?;
     let diverged = passage::step_to_end(stepper.as_mut(), cancel)?;
     let progress = stepper.progress();

@@ -8,7 +8,7 @@ use super::prestressed::PrestressedBridge;
 use super::responses::Sample;
 use super::spectrum;
 use crate::error::{Error, SolverError};
-use crate::solvers::modal_transient::{self, ModalBasis, ModalTransient};
+use crate::solvers::reduced::{self, ReducedModel, ReducedTransient};
 use crate::solvers::transient::{
     Method, StepOutcome, StepRule, Stepper, Transient, TransientSettings,
 };
@@ -25,9 +25,9 @@ pub struct ModalFacts {
     pub rule: StepRule,
     /// First vertical frequency f1, Hz.
     pub first_vertical_hz: f64,
-    /// The modal bases computed so far for modal superposition, one per cut-off (shared by
-    /// the clones, so a sweep computes each once).
-    bases: Arc<Mutex<Vec<Arc<ModalBasis>>>>,
+    /// The reduced models built so far, one per cut-off (shared by the clones, so a sweep
+    /// builds each once).
+    reduced: Arc<Mutex<Vec<Arc<ReducedModel>>>>,
 }
 
 impl ModalFacts {
@@ -47,7 +47,7 @@ impl ModalFacts {
                 fundamental_period: 1.0 / first_vertical_hz,
             },
             first_vertical_hz,
-            bases: Arc::default(),
+            reduced: Arc::default(),
         })
     }
 
@@ -60,30 +60,25 @@ impl ModalFacts {
             .collect()
     }
 
-    /// The modes below `cutoff_hz` for modal superposition: computed on first use, or
-    /// taken from a basis with a higher cut-off.
-    pub fn basis(
+    /// The reduced model on the modes below `cutoff_hz`: built on first use, then shared.
+    pub fn reduced(
         &self,
         bridge: &PrestressedBridge,
         cutoff_hz: f64,
-    ) -> Result<Arc<ModalBasis>, Error> {
-        modal_transient::check_cutoff(cutoff_hz)?;
-        // Held while a basis is computed, so that parallel cases wait for it.
-        let mut bases = self.bases.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(b) = bases.iter().find(|b| b.cutoff_hz == cutoff_hz) {
-            return Ok(Arc::clone(b));
+    ) -> Result<Arc<ReducedModel>, Error> {
+        reduced::check_cutoff(cutoff_hz)?;
+        // Held while a model is built, so that parallel cases wait for it.
+        let mut built = self.reduced.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(m) = built.iter().find(|m| m.cutoff_hz == cutoff_hz) {
+            return Ok(Arc::clone(m));
         }
-        let basis = match bases.iter().find(|b| b.cutoff_hz > cutoff_hz) {
-            Some(b) => b.below(cutoff_hz)?,
-            None => ModalBasis::new(bridge, cutoff_hz)?,
-        };
-        let basis = Arc::new(basis);
-        bases.push(Arc::clone(&basis));
-        Ok(basis)
+        let model = Arc::new(ReducedModel::new(bridge, cutoff_hz)?);
+        built.push(Arc::clone(&model));
+        Ok(model)
     }
 
-    /// The stepper of a run: [`Transient`], or [`ModalTransient`] (with the static
-    /// correction) on this bridge's modes below the settings' cut-off.
+    /// The stepper of a run: [`Transient`], or [`ReducedTransient`] on this bridge's
+    /// reduced model at the settings' cut-off.
     pub fn stepper(
         &self,
         bridge: &Arc<PrestressedBridge>,
@@ -92,14 +87,13 @@ impl ModalFacts {
         Ok(match settings.method {
             Method::Direct => Box::new(Transient::new(Arc::clone(bridge), settings, self.rule)?),
             Method::Modal => {
-                let cutoff = modal_transient::cutoff_hz(&settings, self.rule);
-                let basis = self.basis(bridge, cutoff)?;
-                Box::new(ModalTransient::new(
+                let cutoff = reduced::cutoff_hz(&settings, self.rule);
+                let model = self.reduced(bridge, cutoff)?;
+                Box::new(ReducedTransient::new(
                     Arc::clone(bridge),
                     settings,
                     self.rule,
-                    basis,
-                    true,
+                    model,
                 )?)
             }
         })
@@ -201,12 +195,7 @@ pub fn drive(
     let history = progress.record.history.to_vec();
     let (dafs, distributions, reference, peaks) = if diverged.is_none() {
         let times: Vec<f64> = history.iter().map(|s| s.time).collect();
-        let reference = dynamic_amplification::quasi_static(
-            &bridge,
-            &progress.record.settings.load,
-            &times,
-            linearised,
-        )?;
+        let reference = transient.quasi_static(&bridge, &times, linearised)?;
         let dead = &bridge.dead.hanger_forces;
         let dafs = dynamic_amplification::dafs(&history, &reference, dead);
         let distributions =

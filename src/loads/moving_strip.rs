@@ -208,8 +208,8 @@ impl ElementLoad {
 }
 
 /// The three track-line rows Ū1 = u − e v', Ū2 = v, Ū3 = w + e φ and their first and
-/// second X1-derivatives.
-fn track_rows(s: &BeamShape, e: f64) -> ([Row12; 3], [Row12; 3], [Row12; 3]) {
+/// second X1-derivatives, at one point of a girder element.
+pub fn track_rows(s: &BeamShape, e: f64) -> ([Row12; 3], [Row12; 3], [Row12; 3]) {
     (
         [s.u - e * s.v_x, s.v, s.w + e * s.phi],
         [s.u_x - e * s.v_xx, s.v_x, s.w_x + e * s.phi_x],

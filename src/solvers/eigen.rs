@@ -12,7 +12,8 @@
 use super::linear::{LinearSolver, add_scaled, diagonal, multiply};
 use crate::assembly::SparseMatrix;
 use crate::error::SolverError;
-use nalgebra::{DMatrix, SymmetricEigen};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 /// Relative residual bound of an accepted Ritz value θ: |β_j s_ji| ≤ TOLERANCE · θ.
 pub const TOLERANCE: f64 = 1e-10;
@@ -47,6 +48,16 @@ fn start_vector(m: &SparseMatrix, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// Which eigenpairs [`lanczos`] is asked for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Wanted {
+    /// The lowest this many.
+    Count(usize),
+    /// Every one below this eigenvalue, (rad/s)², and the first one above it (which shows
+    /// that none below was left out).
+    Below(f64),
+}
+
 /// Computes the `count` lowest modes above the shift σ, (rad/s)².
 pub fn lowest_modes(
     k: &SparseMatrix,
@@ -54,8 +65,21 @@ pub fn lowest_modes(
     count: usize,
     shift: f64,
 ) -> Result<Eigenpairs, SolverError> {
+    lanczos(k, m, Wanted::Count(count), shift)
+}
+
+/// The eigenpairs of K φ = ω² M φ above the shift σ that `wanted` names, ascending.
+///
+/// The Lanczos basis Q and M Q are kept as column-major matrices, so that the full
+/// reorthogonalisation (classical Gram-Schmidt, twice) and the Ritz vectors are dense
+/// matrix products.
+pub fn lanczos(
+    k: &SparseMatrix,
+    m: &SparseMatrix,
+    wanted: Wanted,
+    shift: f64,
+) -> Result<Eigenpairs, SolverError> {
     let n = k.nrows();
-    let count = count.min(n);
     let mut solver = LinearSolver::new();
     let factorization =
         solver.factor_symmetric(&add_scaled(k, -shift, m), "shifted stiffness K − σM")?;
@@ -64,22 +88,56 @@ pub fn lowest_modes(
         factorization.solve_in_place(&mut y);
         y
     };
-    // Lanczos basis Q (M-orthonormal), M Q, and the tridiagonal coefficients.
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    let mut m_basis: Vec<Vec<f64>> = Vec::new();
+    // Lanczos basis Q (M-orthonormal), M Q, column-major, and the tridiagonal coefficients.
+    let mut basis: Vec<f64> = Vec::new();
+    let mut m_basis: Vec<f64> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
     let mut w = op(&start_vector(m, 0));
     let mut seed = 1;
-    let mut next_check = (2 * count + 20).min(n);
-    loop {
-        // Orthogonalise w against the basis twice (full reorthogonalisation), then normalise.
-        for _ in 0..2 {
-            for (qi, mqi) in basis.iter().zip(&m_basis) {
-                let c = dot(&w, mqi);
-                w.iter_mut().zip(qi).for_each(|(wi, q)| *wi -= c * q);
+    let step = match wanted {
+        Wanted::Count(count) => count.max(10),
+        Wanted::Below(_) => 24,
+    };
+    let mut next_check = match wanted {
+        Wanted::Count(count) => 2 * count + 20,
+        Wanted::Below(_) => 48,
+    }
+    .min(n);
+    // Removes from x its components along the basis, c = (MQ)ᵀ x, x −= Q c; again where
+    // the first pass removed most of x (Daniel, Gragg, Kaufman and Stewart's criterion:
+    // the norm fell below 1/√2 of what it was).
+    let orthogonalise = |x: &mut [f64], basis: &[f64], m_basis: &[f64]| {
+        let j = basis.len() / n;
+        if j == 0 {
+            return;
+        }
+        let mut c = vec![0.0; j];
+        for pass in 0..2 {
+            let before = dot(x, x);
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut c, j, 1),
+                Accum::Replace,
+                MatRef::from_column_major_slice(m_basis, n, j).transpose(),
+                MatRef::from_column_major_slice(x, n, 1),
+                1.0,
+                Par::Seq,
+            );
+            matmul(
+                MatMut::from_column_major_slice_mut(x, n, 1),
+                Accum::Add,
+                MatRef::from_column_major_slice(basis, n, j),
+                MatRef::from_column_major_slice(&c, j, 1),
+                -1.0,
+                Par::Seq,
+            );
+            if pass == 0 && dot(x, x) > 0.5 * before {
+                return;
             }
         }
+    };
+    loop {
+        orthogonalise(&mut w, &basis, &m_basis);
         let mw = multiply(m, &w);
         let norm = dot(&w, &mw).max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
@@ -101,24 +159,29 @@ pub fn lowest_modes(
         if !basis.is_empty() {
             beta.push(norm);
         }
-        let q: Vec<f64> = w.iter().map(|x| x / norm).collect();
-        let mq: Vec<f64> = mw.iter().map(|x| x / norm).collect();
-        w = op(&q);
-        let a = dot(&w, &mq);
+        basis.extend(w.iter().map(|x| x / norm));
+        m_basis.extend(mw.iter().map(|x| x / norm));
+        let j = basis.len() / n;
+        w = op(&basis[(j - 1) * n..]);
+        let a = dot(&w, &m_basis[(j - 1) * n..]);
         alpha.push(a);
-        basis.push(q);
-        m_basis.push(mq);
-        let j = basis.len();
+        // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for the
+        // full reorthogonalisation is then round-off, removed in one pass.
+        let q = &basis[(j - 1) * n..];
+        w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+        if let (Some(b), true) = (beta.last(), j > 1) {
+            let previous = &basis[(j - 2) * n..(j - 1) * n];
+            w.iter_mut()
+                .zip(previous)
+                .for_each(|(wi, qi)| *wi -= b * qi);
+        }
         if j >= next_check || j == n {
             let last_beta = {
                 let mut r = w.clone();
-                for (qi, mqi) in basis.iter().zip(&m_basis) {
-                    let c = dot(&r, mqi);
-                    r.iter_mut().zip(qi).for_each(|(ri, q)| *ri -= c * q);
-                }
+                orthogonalise(&mut r, &basis, &m_basis);
                 dot(&r, &multiply(m, &r)).max(0.0).sqrt()
             };
-            let t = DMatrix::from_fn(j, j, |r, c| {
+            let t = Mat::from_fn(j, j, |r, c| {
                 if r == c {
                     alpha[r]
                 } else if r + 1 == c || c + 1 == r {
@@ -127,37 +190,51 @@ pub fn lowest_modes(
                     0.0
                 }
             });
-            let eig = SymmetricEigen::new(t);
-            let mut order: Vec<usize> = (0..j).collect();
-            order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-            let wanted = &order[..count.min(j)];
-            let converged = wanted.iter().all(|&i| {
-                let theta = eig.eigenvalues[i];
-                theta > 0.0 && (last_beta * eig.eigenvectors[(j - 1, i)]).abs() <= TOLERANCE * theta
-            });
+            let eig = t
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|e| SolverError::Singular {
+                    what: "Lanczos tridiagonal eigenproblem".into(),
+                    detail: format!("{e:?}"),
+                })?;
+            let (theta, s) = (eig.S().column_vector(), eig.U());
+            // Largest θ = 1/(λ − σ) first: the lowest λ.
+            let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
+            let lambda = |i: usize| shift + 1.0 / theta[i];
+            let take = match wanted {
+                Wanted::Count(count) => count.min(order.len()),
+                Wanted::Below(limit) => {
+                    (order.iter().take_while(|&&i| lambda(i) < limit).count() + 1).min(order.len())
+                }
+            };
+            let chosen = &order[..take];
+            let enough = match wanted {
+                Wanted::Count(count) => take == count.min(n),
+                Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
+            };
+            let converged = enough
+                && chosen
+                    .iter()
+                    .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
             if converged || j == n {
-                let values = wanted
-                    .iter()
-                    .map(|&i| shift + 1.0 / eig.eigenvalues[i])
-                    .collect();
-                let vectors = wanted
-                    .iter()
-                    .map(|&i| {
-                        let mut v = vec![0.0; n];
-                        for (r, qr) in basis.iter().enumerate() {
-                            let s = eig.eigenvectors[(r, i)];
-                            v.iter_mut().zip(qr).for_each(|(vi, q)| *vi += s * q);
-                        }
-                        v
-                    })
-                    .collect();
+                let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
+                let mut vectors = Mat::<f64>::zeros(n, take);
+                matmul(
+                    vectors.as_mut(),
+                    Accum::Replace,
+                    MatRef::from_column_major_slice(&basis, n, j),
+                    selected.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
                 return Ok(Eigenpairs {
-                    values,
-                    vectors,
+                    values: chosen.iter().map(|&i| lambda(i)).collect(),
+                    vectors: (0..take)
+                        .map(|c| vectors.col(c).iter().copied().collect())
+                        .collect(),
                     iterations: j,
                 });
             }
-            next_check = (j + count.max(10)).min(n);
+            next_check = (j + step).min(n);
         }
     }
 }

@@ -5,7 +5,7 @@
 pub mod eigen;
 pub mod generalized_alpha;
 pub mod linear;
-pub mod modal_transient;
+pub mod reduced;
 pub mod static_newton;
 pub mod transient;
 pub mod zero_configuration;

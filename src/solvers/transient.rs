@@ -56,7 +56,7 @@ pub struct TransientSettings {
     pub linearised: bool,
     /// Direct integration of the whole model, or modal superposition (linearised only).
     pub method: Method,
-    /// Modal superposition's cut-off, Hz (None: [`super::modal_transient::cutoff_hz`]'s rule).
+    /// Modal superposition's cut-off, Hz (None: [`super::reduced::cutoff_hz`]'s rule).
     pub modal_cutoff_hz: Option<f64>,
 }
 
@@ -177,15 +177,34 @@ pub struct Growth {
 }
 
 impl Growth {
-    /// The load's weight on the girder at 64 positions over the observation period.
+    /// The load's weight on the girder at [`Self::POSITIONS`] positions over the
+    /// observation period, solved on the whole model.
     pub fn new(bridge: &PrestressedBridge, load: &MovingLoad, end_time: f64) -> Self {
         let weight = load.weight_only();
-        let (mut whole, mut deflection) = (0.0_f64, 0.0_f64);
-        for k in 0..64 {
-            let mut f = weight_vector(&bridge.model, &weight, end_time * k as f64 / 64.0);
-            whole = whole.max(norm(&f));
+        Self::over_positions(load, end_time, |t| {
+            let mut f = weight_vector(&bridge.model, &weight, t);
+            let whole = norm(&f);
             bridge.dead.solution.factorization.solve_in_place(&mut f);
-            deflection = deflection.max(max_girder_u3(&bridge.model, &f));
+            (whole, max_girder_u3(&bridge.model, &f))
+        })
+    }
+
+    /// Positions of the load's front at which the static deflection is taken.
+    pub const POSITIONS: usize = 64;
+
+    /// The check of `load` from `at(t)`: the norm of its weight vector and the largest
+    /// girder |U3| of its linear static solution with the front at c t, at
+    /// [`Self::POSITIONS`] instants evenly spread over the observation period.
+    pub fn over_positions(
+        load: &MovingLoad,
+        end_time: f64,
+        mut at: impl FnMut(f64) -> (f64, f64),
+    ) -> Self {
+        let (mut whole, mut deflection) = (0.0_f64, 0.0_f64);
+        for k in 0..Self::POSITIONS {
+            let (f, u3) = at(end_time * k as f64 / Self::POSITIONS as f64);
+            whole = whole.max(f);
+            deflection = deflection.max(u3);
         }
         Self {
             reference_force: whole.max(1.0),
@@ -203,7 +222,12 @@ impl Growth {
         time: f64,
         step: usize,
     ) -> Result<(), SolverError> {
-        let largest = max_girder_u3(model, u);
+        self.check_largest(max_girder_u3(model, u), time, step)
+    }
+
+    /// Refuses a state at `time`, step `step`, whose largest girder |U3| is `largest`
+    /// (NaN where a displacement is not finite): see [`Self::check`].
+    pub fn check_largest(&self, largest: f64, time: f64, step: usize) -> Result<(), SolverError> {
         if !largest.is_finite() {
             return Err(diverged(
                 time,
@@ -273,11 +297,16 @@ impl Record {
     /// Takes one step: the clock advances and the responses measured at the new state
     /// (live displacement `u`, acceleration `a`) are kept.
     pub fn advance(&mut self, bridge: &PrestressedBridge, u: &[f64], a: &[f64]) {
+        self.advance_with(|time, front| responses::measure(bridge, u, a, time, front));
+    }
+
+    /// Takes one step, keeping the sample that `measure` gives for the new time and the
+    /// load's front then.
+    pub fn advance_with(&mut self, measure: impl FnOnce(f64, f64) -> Sample) {
         self.time += self.dt;
         self.steps += 1;
         let front = self.settings.load.front(self.time);
-        self.history
-            .push(responses::measure(bridge, u, a, self.time, front));
+        self.history.push(measure(self.time, front));
     }
 }
 
@@ -290,12 +319,28 @@ pub struct Progress<'a> {
     pub modes: Option<usize>,
 }
 
-/// What [`crate::analyses::passage::run`] drives: a resumable run, direct or modal.
+/// What [`crate::analyses::passage::run`] drives: a resumable run, direct or reduced.
 pub trait Stepper {
     /// Advances one time step.
     fn step(&mut self) -> Result<StepOutcome, SolverError>;
     /// Where the run stands.
     fn progress(&self) -> Progress<'_>;
+    /// The quasi-static reference of the run's load with its front at c t for each of
+    /// `times` (linear about the prestressed state where `linearised`), measured as the run
+    /// measures: on the whole model, solved again for every position.
+    fn quasi_static(
+        &self,
+        bridge: &PrestressedBridge,
+        times: &[f64],
+        linearised: bool,
+    ) -> Result<Vec<Sample>, SolverError> {
+        crate::analyses::dynamic_amplification::quasi_static(
+            bridge,
+            &self.progress().record.settings.load,
+            times,
+            linearised,
+        )
+    }
 }
 
 impl Stepper for Transient {

@@ -1,0 +1,1223 @@
+//! The reduced model of the prestressed bridge and its transient run: the generalized-α
+//! balance of [`super::transient`] with the tangent frozen at the prestressed state,
+//! written in the coordinates q of the prestressed modes that the track line reaches,
+//! u = Φ q, plus the static correction of the modes left out (the mode-acceleration
+//! method).
+//!
+//! Built once per bridge and cut-off ([`ReducedModel::new`]), immutable and shared behind an
+//! `Arc` by every passage, thread and sweep of that bridge, it holds everything a step
+//! needs, so that a step's cost does not grow with the mesh:
+//!
+//! - the modes of K_T0 φ = ω² M φ below the cut-off, M-orthonormal, so that Φᵀ M Φ = I,
+//!   Φᵀ K_T0 Φ = Ω² and, with Rayleigh damping C = aM + bK_T0, Φᵀ C Φ = diag(a + b ω²);
+//!   of those, the modes the moving load can excite: those with a displacement along the
+//!   track line in the direction of gravity, and those coupled to them through a direction
+//!   of the track line they share (the moving mass's matrices act direction by direction,
+//!   spec "Moving system"). The others stay at rest under any load of the track line;
+//! - the strip's projected matrices Φᵀ M_ns Φ, Φᵀ C_ns Φ, Φᵀ K_ns Φ (paper Appendix eq.
+//!   A.6 in the spec's consistent form) and its modal weight Φᵀ F_ns as running sums of
+//!   whole girder elements along X1: a strip covering elements i..j costs the difference
+//!   of two sums, and only the (at most two) partly covered elements and the ∂λ/∂t point
+//!   terms at its ends are integrated in the step, as rank-one terms n_iᵀ n_k of the track
+//!   rows at their Gauss points; an axle is one such term;
+//! - every recorded response (the linear functionals of
+//!   [`crate::analyses::responses::Probes`]) as a matrix over the modes, P Φ, and over
+//!   the static correction's load columns, P (K_T0⁻¹ − Φ Ω⁻² Φᵀ) E, with E the girder
+//!   equations a track-line load reaches: a record costs two dense products over a block
+//!   of steps, and the full displacement vector is formed only when asked for
+//!   ([`ReducedTransient::displacement`]);
+//! - the quasi-static reference's responses P K_T0⁻¹ E on the same columns.
+//!
+//! The static correction: u = Φ (q − Ω⁻² Φᵀ F) + K_T0⁻¹ F with F the load's force on the
+//! girder at that instant, its weight and the moving mass's interaction forces
+//! −(M_ns ä + C_ns u̇ + K_ns u) at the modal state.
+
+use super::generalized_alpha::GeneralizedAlpha;
+use super::transient::{
+    Growth, Progress, Record, Schedule, StepOutcome, StepRule, Stepper, TransientSettings,
+    integrator,
+};
+use crate::analyses::modal;
+use crate::analyses::prestressed::PrestressedBridge;
+use crate::analyses::responses::{Probe, Sample};
+use crate::elements::beam;
+use crate::elements::shape::{BeamShape, Row12, gauss_01};
+use crate::error::{Error, InputError, SolverError};
+use crate::loads::MovingLoad;
+use crate::loads::moving_strip::track_rows;
+use faer::linalg::matmul::matmul;
+use faer::prelude::{ReborrowMut, Solve};
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use nalgebra::{DMatrix, DVector};
+use std::ops::Range;
+use std::sync::Arc;
+
+/// The default cut-off of the modal basis over the sixth mode's frequency f6 (the mode
+/// whose period sets the time step, dt ≤ T6/20): 4.76 Hz on paper-300. Lower cut-offs
+/// converge unevenly for the moving-mass models (SA at ϑ = 0.38: crown DAF +0.35 % at
+/// 1.98 Hz, −0.65 % at 2.38 Hz; see the README's "Reduced model").
+pub const DEFAULT_CUTOFF_OVER_SIXTH: f64 = 6.0;
+
+/// The largest cut-off accepted, Hz.
+pub const MAX_CUTOFF_HZ: f64 = 1e6;
+
+/// A mode whose track-line participation ∫ Φ̄_i² dX1 in a direction i is below this
+/// fraction of the largest vertical one has none in that direction (lateral and torsional
+/// modes of a symmetric bridge under a centred load: round-off).
+pub const TRACK_PARTICIPATION: f64 = 1e-12;
+
+/// The block of steps recorded together: [`ReducedTransient`] integrates the modal
+/// coordinates step by step (they need nothing else), and recovers the responses of up
+/// to this many steps at once, as dense matrix products, before recording them in order.
+pub const RECOVERY_BLOCK: usize = 32;
+
+/// The cut-off of a run: `run.modal_cutoff_hz`, or [`DEFAULT_CUTOFF_OVER_SIXTH`] f6.
+pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule) -> f64 {
+    settings
+        .modal_cutoff_hz
+        .unwrap_or(DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period)
+}
+
+/// Checks a modal cut-off frequency.
+pub fn check_cutoff(cutoff_hz: f64) -> Result<(), InputError> {
+    if cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz <= MAX_CUTOFF_HZ {
+        Ok(())
+    } else {
+        Err(InputError::invalid(
+            "run.modal_cutoff_hz",
+            cutoff_hz,
+            "a frequency greater than 0 and at most 1000000 Hz",
+        ))
+    }
+}
+
+/// One girder element as the reduced model sees it.
+#[derive(Debug, Clone)]
+struct TrackElement {
+    /// X1 of its start, m.
+    x0: f64,
+    /// Its length, m.
+    length: f64,
+    /// The modes' local displacements on it, P_e (12 × modes).
+    local: DMatrix<f64>,
+    /// Its share of the static-correction columns: (column, the row that takes a local
+    /// force vector to that column's global force).
+    columns: Vec<(usize, Row12)>,
+    /// Those rows applied to the whole-element unit matrices ∫ Σ n_iᵀ n_i, ∫ Σ n_iᵀ n_i′,
+    /// ∫ Σ n_iᵀ n_i″ and then to P_e: the column forces of a covering strip per unit of
+    /// q̈, q̇, q (columns of this element × modes, one matrix each).
+    column_matrices: [DMatrix<f64>; 3],
+}
+
+/// Running sums over whole girder elements in X1 order, index k the sum over the first k.
+#[derive(Debug, Clone)]
+struct RunningSums {
+    /// Φᵀ ∫ n_3 dX1: the modal weight of a unit strip (modes).
+    weight: Vec<DVector<f64>>,
+    /// ∫ n_3 dX1 on the static-correction columns (columns).
+    weight_columns: Vec<DVector<f64>>,
+    /// Φᵀ (∫ Σ n_iᵀ n_i) Φ, Φᵀ (∫ Σ n_iᵀ n_i′) Φ, Φᵀ (∫ Σ n_iᵀ n_i″) Φ: the unit strip's
+    /// mass, Coriolis and centripetal matrices over the modes.
+    matrices: [Vec<DMatrix<f64>>; 3],
+}
+
+/// The reduced model of a prestressed bridge (module docs).
+#[derive(Debug)]
+pub struct ReducedModel {
+    /// The cut-off, Hz.
+    pub cutoff_hz: f64,
+    /// Modes below the cut-off, before the ones the track line cannot reach were left out.
+    pub modes_below_cutoff: usize,
+    /// ω² of every mode kept, ascending, (rad/s)².
+    pub omega2: Vec<f64>,
+    /// Their mass-normalised shapes, one column per mode (equations × modes).
+    pub shapes: DMatrix<f64>,
+    /// The track line's eccentricity the tables were built for, m.
+    pub eccentricity: f64,
+    /// The track-line directions (Ū1, Ū2, Ū3) the kept modes move in.
+    pub directions: [bool; 3],
+    track: Vec<TrackElement>,
+    sums: RunningSums,
+    /// The static correction's columns: the girder equations a track-line load reaches.
+    columns: Vec<usize>,
+    /// K_T0⁻¹ on those columns (equations × columns), for the full displacement vector.
+    flexibility: DMatrix<f64>,
+    /// Ω⁻² Φᵀ on the columns (modes × columns).
+    modal_flexibility: DMatrix<f64>,
+    /// The displacement functionals of the record (the probes', then every girder node's
+    /// U3 for the growth check) over the modes, P Φ (rows × modes).
+    rows: DMatrix<f64>,
+    /// The same over the columns, P (K_T0⁻¹ − Φ Ω⁻² Φᵀ) E (rows × columns).
+    residual_rows: DMatrix<f64>,
+    /// The same without the modes' part, P K_T0⁻¹ E: the quasi-static responses.
+    static_rows: DMatrix<f64>,
+    /// [`Self::residual_rows`] and [`Self::static_rows`] applied to the running sums of a
+    /// unit strip's weight on the columns (rows × track elements + 1): a strip's whole
+    /// elements cost the difference of two columns.
+    residual_sums: DMatrix<f64>,
+    static_sums: DMatrix<f64>,
+    /// The acceleration functionals over the modes (rows × modes).
+    acceleration_rows: DMatrix<f64>,
+    /// Rows of [`Self::rows`] that are the probes' displacement functionals.
+    probe_rows: usize,
+}
+
+fn mul(out: MatMut<'_, f64>, accum: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64>) {
+    matmul(out, accum, a, b, 1.0, Par::Seq);
+}
+
+fn view(m: &DMatrix<f64>) -> MatRef<'_, f64> {
+    MatRef::from_column_major_slice(m.as_slice(), m.nrows(), m.ncols())
+}
+
+fn view_mut(m: &mut DMatrix<f64>) -> MatMut<'_, f64> {
+    let (r, c) = (m.nrows(), m.ncols());
+    MatMut::from_column_major_slice_mut(m.as_mut_slice(), r, c)
+}
+
+/// The rows of probes as a dense matrix over the columns of `x` (equations × k): P X.
+fn probe_matrix(probes: &[&Probe], x: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(probes.len(), x.ncols(), |i, j| {
+        probes[i].terms().iter().map(|&(e, c)| c * x[(e, j)]).sum()
+    })
+}
+
+/// ∫ over [ξa, ξb] of an element of length ℓ, by 4-point Gauss (exact for the products of
+/// two cubics the strip's terms are): the sum of `f(shape, dX1)` at the points.
+fn integrate(xa: f64, xb: f64, length: f64, mut f: impl FnMut(&BeamShape, f64)) {
+    let width = xb - xa;
+    if width <= 0.0 {
+        return;
+    }
+    for &(g, w) in gauss_01(4) {
+        f(&BeamShape::at(xa + g * width, length), w * width * length);
+    }
+}
+
+impl ReducedModel {
+    /// Every prestressed mode below `cutoff_hz` that the track line (at the scenario's
+    /// eccentricity) reaches, and the tables of the module docs.
+    pub fn new(bridge: &PrestressedBridge, cutoff_hz: f64) -> Result<Self, Error> {
+        check_cutoff(cutoff_hz)?;
+        let n = bridge.model.n_equations;
+        let mut count = 32.min(n);
+        let modes = loop {
+            let modes = modal::modes(bridge, count)?;
+            let highest = modes.last().map_or(0.0, |m| m.frequency_hz);
+            if highest >= cutoff_hz || count >= n {
+                break modes;
+            }
+            // Mode counts grow about in proportion to frequency here (girder, ribs and
+            // hanger strings): aim past the cut-off.
+            let aim = (count as f64 * 1.2 * cutoff_hz / highest.max(1e-9)).ceil() as usize;
+            count = aim.clamp(count + 16, 2 * count).min(n);
+        };
+        let below: Vec<&modal::Mode> = modes
+            .iter()
+            .filter(|m| m.frequency_hz < cutoff_hz)
+            .collect();
+        if below.is_empty() {
+            return Err(no_mode_below(cutoff_hz, modes.first().map(|m| m.frequency_hz)).into());
+        }
+        let omega2: Vec<f64> = below
+            .iter()
+            .map(|m| (2.0 * std::f64::consts::PI * m.frequency_hz).powi(2))
+            .collect();
+        let shapes = DMatrix::from_fn(n, below.len(), |i, j| below[j].shape[i]);
+        Self::with_modes(bridge, cutoff_hz, omega2, shapes)
+    }
+
+    /// The reduced model on given modes (ascending ω², M-orthonormal shapes).
+    fn with_modes(
+        bridge: &PrestressedBridge,
+        cutoff_hz: f64,
+        omega2: Vec<f64>,
+        shapes: DMatrix<f64>,
+    ) -> Result<Self, Error> {
+        let model = &bridge.model;
+        let e = bridge.scenario.load.eccentricity;
+        let mut girder: Vec<usize> = model.girder_elements.clone();
+        let x0 = |el: usize| model.nodes[model.beams[el].nodes[0]].position.x;
+        girder.sort_by(|&a, &b| x0(a).total_cmp(&x0(b)));
+        let locals: Vec<DMatrix<f64>> = girder
+            .iter()
+            .map(|&el| {
+                let t = beam::transformation(&model.beams[el].rotation);
+                let mut local = DMatrix::zeros(12, shapes.ncols());
+                for (j, column) in shapes.column_iter().enumerate() {
+                    let d = t * model.beam_global_displacements(el, column.as_slice());
+                    local.column_mut(j).copy_from_slice(d.as_slice());
+                }
+                local
+            })
+            .collect();
+        // Track-line participation of every mode in every direction: ∫ Φ̄_i² dX1.
+        let r = omega2.len();
+        let mut participation = vec![[0.0; 3]; r];
+        for (&el, p) in girder.iter().zip(&locals) {
+            integrate(0.0, 1.0, model.beams[el].length, |s, dx| {
+                let (n, _, _) = track_rows(s, e);
+                for i in 0..3 {
+                    let values = n[i].transpose() * p;
+                    for (j, v) in values.iter().enumerate() {
+                        participation[j][i] += dx * v * v;
+                    }
+                }
+            });
+        }
+        let vertical = participation.iter().map(|p| p[2]).fold(0.0, f64::max);
+        let moves = |j: usize, i: usize| participation[j][i] > TRACK_PARTICIPATION * vertical;
+        // Gravity acts in Ū3; the moving mass couples modes direction by direction.
+        let mut directions = [false, false, true];
+        let kept: Vec<usize> = loop {
+            let kept: Vec<usize> = (0..r)
+                .filter(|&j| (0..3).any(|i| directions[i] && moves(j, i)))
+                .collect();
+            let reached = [0, 1, 2].map(|i| kept.iter().any(|&j| moves(j, i)));
+            if reached == directions {
+                break kept;
+            }
+            directions = reached;
+        };
+        if kept.is_empty() {
+            return Err(InputError::invalid(
+                "run.modal_cutoff_hz",
+                cutoff_hz,
+                "a cut-off above a mode that moves the track line vertically",
+            )
+            .into());
+        }
+        let omega2: Vec<f64> = kept.iter().map(|&j| omega2[j]).collect();
+        let shapes = shapes.select_columns(kept.iter());
+        let locals: Vec<DMatrix<f64>> = locals
+            .into_iter()
+            .map(|p| p.select_columns(kept.iter()))
+            .collect();
+        let r = kept.len();
+        // The local dofs a track-line force reaches, and the equations they scatter to.
+        let reach = {
+            let s = BeamShape::at(0.37, 1.0);
+            let (n, _, _) = track_rows(&s, e);
+            let mut reach = [false; 12];
+            for i in (0..3).filter(|&i| directions[i]) {
+                for (d, v) in n[i].iter().enumerate() {
+                    reach[d] |= *v != 0.0;
+                }
+            }
+            reach
+        };
+        let scatter_rows = |el: usize| -> Vec<(usize, Row12)> {
+            let s = &model.beam_scatter[el];
+            let t = beam::transformation(&model.beams[el].rotation);
+            let tm = t.transpose() * &s.map;
+            s.equations
+                .iter()
+                .enumerate()
+                .map(|(j, &eq)| {
+                    let row = Row12::from_fn(|i, _| if reach[i] { tm[(i, j)] } else { 0.0 });
+                    (eq, row)
+                })
+                .filter(|(_, row)| row.iter().any(|v| *v != 0.0))
+                .collect()
+        };
+        let mut columns: Vec<usize> = girder
+            .iter()
+            .flat_map(|&el| scatter_rows(el).into_iter().map(|(eq, _)| eq))
+            .collect();
+        columns.sort_unstable();
+        columns.dedup();
+        let column_of = |eq: usize| {
+            columns
+                .binary_search(&eq)
+                .unwrap_or_else(|_| unreachable!())
+        };
+        let d = columns.len();
+        // Whole-element unit integrals, the tables and the running sums.
+        let mut sums = RunningSums {
+            weight: vec![DVector::zeros(r)],
+            weight_columns: vec![DVector::zeros(d)],
+            matrices: [0, 1, 2].map(|_| vec![DMatrix::zeros(r, r)]),
+        };
+        let mut track = Vec::with_capacity(girder.len());
+        for (&el, local) in girder.iter().zip(locals) {
+            let length = model.beams[el].length;
+            let mut unit = [beam::Mat12::zeros(); 3];
+            let mut weight = Row12::zeros();
+            integrate(0.0, 1.0, length, |s, dx| {
+                let (n, nx, nxx) = track_rows(s, e);
+                weight += dx * n[2];
+                for i in (0..3).filter(|&i| directions[i]) {
+                    unit[0] += dx * n[i] * n[i].transpose();
+                    unit[1] += dx * n[i] * nx[i].transpose();
+                    unit[2] += dx * n[i] * nxx[i].transpose();
+                }
+            });
+            let columns_here: Vec<(usize, Row12)> = scatter_rows(el)
+                .into_iter()
+                .map(|(eq, row)| (column_of(eq), row))
+                .collect();
+            let mut weight_columns = sums.weight_columns.last().cloned().unwrap_or_default();
+            for (c, row) in &columns_here {
+                weight_columns[*c] += row.dot(&weight);
+            }
+            sums.weight_columns.push(weight_columns);
+            let weight_modal = sums.weight.last().cloned().unwrap_or_default()
+                + local.transpose() * DVector::from_column_slice(weight.as_slice());
+            sums.weight.push(weight_modal);
+            let column_matrices = unit.map(|u| {
+                let up = u * &local;
+                DMatrix::from_fn(columns_here.len(), r, |a, j| {
+                    columns_here[a].1.dot(&up.column(j).into_owned())
+                })
+            });
+            for (k, u) in unit.iter().enumerate() {
+                let next = sums.matrices[k].last().cloned().unwrap_or_default()
+                    + local.transpose() * (u * &local);
+                sums.matrices[k].push(next);
+            }
+            track.push(TrackElement {
+                x0: x0(el),
+                length,
+                local,
+                columns: columns_here,
+                column_matrices,
+            });
+        }
+        // K_T0⁻¹ E and the response matrices.
+        let n = model.n_equations;
+        let mut flexibility = DMatrix::zeros(n, d);
+        for (j, &eq) in columns.iter().enumerate() {
+            flexibility[(eq, j)] = 1.0;
+        }
+        bridge
+            .dead
+            .solution
+            .factorization
+            .solve_mat_in_place(view_mut(&mut flexibility));
+        let modal_flexibility = DMatrix::from_fn(r, d, |j, c| shapes[(columns[c], j)] / omega2[j]);
+        let probes = &bridge.probes;
+        let node_u3 = &probes.acceleration[2..];
+        let rows_of: Vec<&Probe> = probes.displacement.iter().chain(node_u3).collect();
+        let rows = probe_matrix(&rows_of, &shapes);
+        let static_rows = probe_matrix(&rows_of, &flexibility);
+        let mut residual_rows = static_rows.clone();
+        mul(
+            view_mut(&mut residual_rows),
+            Accum::Add,
+            view(&(-&rows)),
+            view(&modal_flexibility),
+        );
+        let acceleration_rows =
+            probe_matrix(&probes.acceleration.iter().collect::<Vec<_>>(), &shapes);
+        let weights = DMatrix::from_fn(d, sums.weight_columns.len(), |c, k| {
+            sums.weight_columns[k][c]
+        });
+        let (residual_sums, static_sums) = (&residual_rows * &weights, &static_rows * &weights);
+        Ok(Self {
+            cutoff_hz,
+            modes_below_cutoff: participation.len(),
+            omega2,
+            shapes,
+            eccentricity: e,
+            directions,
+            track,
+            sums,
+            columns,
+            flexibility,
+            modal_flexibility,
+            rows,
+            residual_rows,
+            static_rows,
+            residual_sums,
+            static_sums,
+            acceleration_rows,
+            probe_rows: probes.displacement.len(),
+        })
+    }
+
+    /// Number of modes kept.
+    pub fn len(&self) -> usize {
+        self.omega2.len()
+    }
+
+    /// Whether no mode is kept (never, once built).
+    pub fn is_empty(&self) -> bool {
+        self.omega2.is_empty()
+    }
+
+    /// The static correction's columns (girder equations a track-line load reaches).
+    pub fn columns(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// The girder element (index into the track, X1 order) at X1 and ξ there.
+    fn track_at(&self, x1: f64) -> (usize, f64) {
+        let k = self
+            .track
+            .partition_point(|t| t.x0 + t.length < x1)
+            .min(self.track.len() - 1);
+        let t = &self.track[k];
+        (k, ((x1 - t.x0) / t.length).clamp(0.0, 1.0))
+    }
+
+    /// What `load` does at time t, in the reduced model's terms.
+    fn loading(&self, load: &MovingLoad, t: f64) -> Loading {
+        let r = self.len();
+        let mut out = Loading {
+            force: DVector::zeros(r),
+            weight: ColumnForce::default(),
+            whole: 0..0,
+            factors: [0.0; 3],
+            stations: Vec::new(),
+        };
+        match load {
+            MovingLoad::Strip(s) => {
+                let front = s.front(t);
+                let tail = front - s.length;
+                let (lambda, c, tm) = (s.mass, s.speed, s.terms);
+                let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
+                let (a, b) = (tail.max(0.0), front.min(span));
+                if b > a || (0.0..span).contains(&front) {
+                    let (ka, xa) = self.track_at(a);
+                    let (kb, xb) = self.track_at(b);
+                    // Whole elements strictly inside, from running sums.
+                    let first = if xa <= 0.0 { ka } else { ka + 1 };
+                    let last = if xb >= 1.0 { kb + 1 } else { kb };
+                    if last > first {
+                        out.whole = first..last;
+                        if tm.gravity {
+                            out.force -=
+                                s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                            out.weight.whole = first..last;
+                            out.weight.per_metre = -s.weight;
+                        }
+                        out.factors = [
+                            if tm.inertia { lambda } else { 0.0 },
+                            if tm.coriolis { 2.0 * c * lambda } else { 0.0 },
+                            if tm.centripetal { c * c * lambda } else { 0.0 },
+                        ];
+                    }
+                    // The partly covered elements, integrated.
+                    let mut partial = |k: usize, from: f64, to: f64| {
+                        let length = self.track[k].length;
+                        integrate(from, to, length, |shape, dx| {
+                            self.station(
+                                &mut out,
+                                k,
+                                shape,
+                                Weights {
+                                    weight: if tm.gravity { s.weight * dx } else { 0.0 },
+                                    mass: if tm.inertia { lambda * dx } else { 0.0 },
+                                    coriolis: if tm.coriolis {
+                                        2.0 * c * lambda * dx
+                                    } else {
+                                        0.0
+                                    },
+                                    centripetal: if tm.centripetal {
+                                        c * c * lambda * dx
+                                    } else {
+                                        0.0
+                                    },
+                                    ..Weights::default()
+                                },
+                            )
+                        });
+                    };
+                    if b > a {
+                        if ka == kb {
+                            partial(ka, xa, xb);
+                        } else {
+                            if ka < first {
+                                partial(ka, xa, 1.0);
+                            }
+                            if kb >= last {
+                                partial(kb, 0.0, xb);
+                            }
+                        }
+                    }
+                }
+                // The ∂λ/∂t point terms at the front and the tail.
+                for (x, sign) in [(front, 1.0), (tail, -1.0)] {
+                    if (0.0..span).contains(&x) && (tm.mass_flux || tm.convective_flux) {
+                        let (k, xi) = self.track_at(x);
+                        let shape = BeamShape::at(xi, self.track[k].length);
+                        self.station(
+                            &mut out,
+                            k,
+                            &shape,
+                            Weights {
+                                flux: if tm.mass_flux { sign * lambda * c } else { 0.0 },
+                                convective: if tm.convective_flux {
+                                    sign * lambda * c * c
+                                } else {
+                                    0.0
+                                },
+                                ..Weights::default()
+                            },
+                        );
+                    }
+                }
+            }
+            MovingLoad::Axles(train) => {
+                let front = train.speed * t;
+                let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
+                let (c, tm) = (train.speed, train.terms);
+                for axle in &train.axles {
+                    let x = front - axle.position;
+                    if !(0.0..=span).contains(&x) {
+                        continue;
+                    }
+                    let (k, xi) = self.track_at(x);
+                    let m = axle.mass.unwrap_or(axle.load / train.gravity);
+                    let shape = BeamShape::at(xi, self.track[k].length);
+                    self.station(
+                        &mut out,
+                        k,
+                        &shape,
+                        Weights {
+                            weight: if tm.gravity { axle.load } else { 0.0 },
+                            mass: if tm.inertia { m } else { 0.0 },
+                            coriolis: if tm.coriolis { 2.0 * c * m } else { 0.0 },
+                            centripetal: if tm.centripetal { c * c * m } else { 0.0 },
+                            ..Weights::default()
+                        },
+                    );
+                }
+            }
+        }
+        out
+    }
+
+    /// Adds one point of the track line, on track element `k` with shape functions
+    /// `shape`, carrying `w`: its weight to the force, and its moving-mass terms as
+    /// rank-one stations (one per direction the modes move in).
+    fn station(&self, out: &mut Loading, k: usize, shape: &BeamShape, w: Weights) {
+        let t = &self.track[k];
+        let (n, nx, nxx) = track_rows(shape, self.eccentricity);
+        let project =
+            |row: &Row12| t.local.transpose() * DVector::from_column_slice(row.as_slice());
+        if w.weight != 0.0 {
+            out.force -= w.weight * project(&n[2]);
+            for (c, row) in &t.columns {
+                out.weight.local.push((*c, -w.weight * row.dot(&n[2])));
+            }
+        }
+        if [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
+            .iter()
+            .all(|x| *x == 0.0)
+        {
+            return;
+        }
+        for i in (0..3).filter(|&i| self.directions[i]) {
+            let a = project(&n[i]);
+            let (ax, axx) = (project(&nx[i]), project(&nxx[i]));
+            out.stations.push(Station {
+                k,
+                row: n[i],
+                b: [
+                    w.mass * &a,
+                    w.coriolis * &ax + w.flux * &a,
+                    w.centripetal * &axx + w.convective * &ax,
+                ],
+                a,
+            });
+        }
+    }
+
+    /// The full displacement vector (equations) of modal coordinates `q` and the load's
+    /// force F on the static-correction columns: Φ (q − Ω⁻² Φᵀ F) + K_T0⁻¹ F.
+    pub fn displacement(&self, q: &DVector<f64>, columns: &[f64]) -> Vec<f64> {
+        let f = DVector::from_column_slice(columns);
+        let corrected = q - &self.modal_flexibility * &f;
+        let u = &self.shapes * corrected + &self.flexibility * f;
+        u.as_slice().to_vec()
+    }
+
+    /// The growth check of `load` ([`Growth::over_positions`]) from the static response
+    /// matrices.
+    fn growth(&self, load: &MovingLoad, end_time: f64) -> Growth {
+        let weight = load.weight_only();
+        let nodes = self
+            .static_rows
+            .rows(self.probe_rows, self.static_rows.nrows() - self.probe_rows);
+        Growth::over_positions(load, end_time, |t| {
+            let mut f = vec![0.0; self.columns()];
+            self.loading(&weight, t).weight.add_to(self, &mut f);
+            let f = DVector::from_vec(f);
+            (f.norm(), (nodes * &f).amax())
+        })
+    }
+
+    /// The quasi-static responses of `load`'s weight with its front at c t for each of
+    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight.
+    pub fn quasi_static(
+        &self,
+        bridge: &PrestressedBridge,
+        load: &MovingLoad,
+        times: &[f64],
+    ) -> Vec<Sample> {
+        let weight = load.weight_only();
+        let rows = self.static_rows.nrows();
+        let forces: Vec<ColumnForce> = times
+            .iter()
+            .map(|&t| self.loading(&weight, t).weight)
+            .collect();
+        let mut values = vec![0.0; rows * times.len()];
+        apply_forces(
+            &self.static_sums,
+            &self.static_rows,
+            &forces,
+            Vec::new(),
+            &mut values,
+        );
+        let zero = vec![0.0; bridge.probes.acceleration.len()];
+        values
+            .chunks_exact(rows)
+            .zip(times)
+            .map(|(v, &t)| {
+                bridge
+                    .probes
+                    .sample(bridge, &v[..self.probe_rows], &zero, t, load.front(t))
+            })
+            .collect()
+    }
+}
+
+/// The largest |x| of `values`, NaN where one is not finite.
+fn largest_magnitude(values: &[f64]) -> f64 {
+    values
+        .iter()
+        .try_fold(0.0_f64, |m, x| x.is_finite().then(|| m.max(x.abs())))
+        .unwrap_or(f64::NAN)
+}
+
+fn no_mode_below(cutoff_hz: f64, first: Option<f64>) -> InputError {
+    InputError::invalid(
+        "run.modal_cutoff_hz",
+        cutoff_hz,
+        format!(
+            "a frequency above the first mode's {:.4} Hz",
+            first.unwrap_or(0.0)
+        ),
+    )
+}
+
+/// What a point of the track line carries (module docs of [`crate::loads::moving_strip`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Weights {
+    /// Its weight, N.
+    weight: f64,
+    /// Its mass, on n_iᵀ n_i (M_ns).
+    mass: f64,
+    /// 2 c × its mass, on n_iᵀ n_i′ (C_ns, Coriolis).
+    coriolis: f64,
+    /// c² × its mass, on n_iᵀ n_i″ (K_ns, centripetal).
+    centripetal: f64,
+    /// ±λ c at an end of the strip, on n_iᵀ n_i (C_ns, mass flux).
+    flux: f64,
+    /// ±λ c² at an end of the strip, on n_iᵀ n_i′ (K_ns, convective flux).
+    convective: f64,
+}
+
+/// A rank-one term of the moving mass's matrices over the modes: aᵀ b_M, aᵀ b_C, aᵀ b_K
+/// with a = n_i P_e, the track row of one direction at one point.
+#[derive(Debug, Clone)]
+struct Station {
+    /// The track element.
+    k: usize,
+    /// The track row n_i (its test function).
+    row: Row12,
+    /// n_i P_e.
+    a: DVector<f64>,
+    /// The rows that multiply q̈, q̇ and q.
+    b: [DVector<f64>; 3],
+}
+
+/// A force on the static-correction columns: a multiple of the running sums of a unit
+/// strip's weight over whole elements, and a few columns of its own.
+#[derive(Debug, Clone, Default)]
+struct ColumnForce {
+    /// The whole track elements.
+    whole: Range<usize>,
+    /// The multiple, N/m.
+    per_metre: f64,
+    /// (column, force).
+    local: Vec<(usize, f64)>,
+}
+
+impl ColumnForce {
+    /// Adds it to the column forces `columns`.
+    fn add_to(&self, model: &ReducedModel, columns: &mut [f64]) {
+        if !self.whole.is_empty() {
+            let w = &model.sums.weight_columns;
+            let (hi, lo) = (&w[self.whole.end], &w[self.whole.start]);
+            for (x, (h, l)) in columns.iter_mut().zip(hi.iter().zip(lo.iter())) {
+                *x += self.per_metre * (h - l);
+            }
+        }
+        for &(c, f) in &self.local {
+            columns[c] += f;
+        }
+    }
+
+    /// Adds `matrix` F to `out`, with `sums` the matrix applied to the running sums; the
+    /// columns of its own only where `local`.
+    fn apply(&self, sums: &DMatrix<f64>, matrix: &DMatrix<f64>, local: bool, out: &mut [f64]) {
+        fn column(m: &DMatrix<f64>, c: usize) -> &[f64] {
+            let rows = m.nrows();
+            &m.as_slice()[c * rows..(c + 1) * rows]
+        }
+        let mut axpy = |factor: f64, column: &[f64]| {
+            out.iter_mut()
+                .zip(column)
+                .for_each(|(o, x)| *o += factor * x);
+        };
+        if !self.whole.is_empty() {
+            axpy(self.per_metre, column(sums, self.whole.end));
+            axpy(-self.per_metre, column(sums, self.whole.start));
+        }
+        if local {
+            for &(c, f) in &self.local {
+                axpy(f, column(matrix, c));
+            }
+        }
+    }
+}
+
+/// `matrix` (rows × columns) applied to the column forces of a block of steps, added to
+/// `values` (rows × steps): the forces' running-sum parts column by column; their own
+/// columns, with the dense forces `dense` (columns × steps, empty for none), as one matrix
+/// product where they are many, else column by column.
+fn apply_forces(
+    sums: &DMatrix<f64>,
+    matrix: &DMatrix<f64>,
+    forces: &[ColumnForce],
+    mut dense: Vec<f64>,
+    values: &mut [f64],
+) {
+    let (rows, d, k) = (matrix.nrows(), matrix.ncols(), forces.len());
+    let local: usize = forces.iter().map(|f| f.local.len()).sum();
+    let product = !dense.is_empty() || 8 * local > d * k;
+    if product {
+        dense.resize(d * k, 0.0);
+        for (f, column) in forces.iter().zip(dense.chunks_exact_mut(d)) {
+            for &(c, x) in &f.local {
+                column[c] += x;
+            }
+        }
+        mul(
+            MatMut::from_column_major_slice_mut(values, rows, k),
+            Accum::Add,
+            view(matrix),
+            MatRef::from_column_major_slice(&dense, d, k),
+        );
+    }
+    for (v, f) in values.chunks_exact_mut(rows).zip(forces) {
+        f.apply(sums, matrix, !product, v);
+    }
+}
+
+/// The load at one instant on the reduced model.
+#[derive(Debug, Clone)]
+struct Loading {
+    /// Φᵀ F of its weight.
+    force: DVector<f64>,
+    /// Its weight on the static-correction columns.
+    weight: ColumnForce,
+    /// Whole track elements under the strip, whose matrices come from the running sums.
+    whole: Range<usize>,
+    /// Their factors: λ, 2cλ, c²λ (zero where the term is off).
+    factors: [f64; 3],
+    /// Every other moving-mass term.
+    stations: Vec<Station>,
+}
+
+impl Loading {
+    /// Whether it carries a moving mass.
+    fn moves_mass(&self) -> bool {
+        !self.stations.is_empty()
+            || (!self.whole.is_empty() && self.factors.iter().any(|f| *f != 0.0))
+    }
+
+    /// The whole elements' part of one of the moving mass's matrices over the modes
+    /// (k: 0 mass, 1 Coriolis, 2 centripetal), None where it has none.
+    fn whole(&self, model: &ReducedModel, k: usize) -> Option<DMatrix<f64>> {
+        let (lo, hi) = (self.whole.start, self.whole.end);
+        let sums = &model.sums.matrices[k];
+        (self.factors[k] != 0.0 && hi > lo).then(|| self.factors[k] * (&sums[hi] - &sums[lo]))
+    }
+
+    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes.
+    fn interaction(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> DVector<f64> {
+        let mut out = DVector::zeros(model.len());
+        for (k, x) in x.iter().enumerate() {
+            if let Some(m) = self.whole(model, k) {
+                out.gemv(1.0, &m, x, 1.0);
+            }
+        }
+        for s in &self.stations {
+            let value: f64 = s.b.iter().zip(x).map(|(b, x)| b.dot(x)).sum();
+            out.axpy(value, &s.a, 1.0);
+        }
+        out
+    }
+
+    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`.
+    fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
+        for (k, c) in c.iter().enumerate() {
+            if let Some(m) = self.whole(model, k) {
+                *effective += *c * m;
+            }
+        }
+        let s = self.stations.len();
+        if s == 0 {
+            return;
+        }
+        let r = model.len();
+        let a = DMatrix::from_fn(s, r, |i, j| self.stations[i].a[j]);
+        let b = DMatrix::from_fn(s, r, |i, j| {
+            (0..3).map(|k| c[k] * self.stations[i].b[k][j]).sum()
+        });
+        mul(
+            view_mut(effective),
+            Accum::Add,
+            view(&a).transpose(),
+            view(&b),
+        );
+    }
+
+    /// Adds the moving mass's interaction forces −(M_ns ä + C_ns u̇ + K_ns u) at the modal
+    /// state to the column forces.
+    fn add_interaction_columns(
+        &self,
+        model: &ReducedModel,
+        x: [&DVector<f64>; 3],
+        columns: &mut [f64],
+    ) {
+        for t in &model.track[self.whole.clone()] {
+            for (i, (c, _)) in t.columns.iter().enumerate() {
+                columns[*c] -= (0..3)
+                    .filter(|&k| self.factors[k] != 0.0)
+                    .map(|k| self.factors[k] * t.column_matrices[k].row(i).transpose().dot(x[k]))
+                    .sum::<f64>();
+            }
+        }
+        for s in &self.stations {
+            let value: f64 = (0..3).map(|k| s.b[k].dot(x[k])).sum();
+            for (c, row) in &model.track[s.k].columns {
+                columns[*c] -= value * row.dot(&s.row);
+            }
+        }
+    }
+}
+
+/// Steps integrated and not yet recorded (column-major blocks, one column per step).
+#[derive(Debug, Default)]
+struct Pending {
+    /// q (modes × steps).
+    coordinates: Vec<f64>,
+    /// The load's weight on the static-correction columns, one per step.
+    weights: Vec<ColumnForce>,
+    /// The moving mass's interaction forces on the columns (columns × steps; empty
+    /// without a moving mass).
+    interactions: Vec<f64>,
+    /// q̈ (modes × steps).
+    accelerations: Vec<f64>,
+    /// Time and step number of every column.
+    steps: Vec<(f64, usize)>,
+}
+
+/// A resumable run on the reduced model, the counterpart of
+/// [`super::transient::Transient`] for the linearised models.
+#[derive(Debug)]
+pub struct ReducedTransient {
+    bridge: Arc<PrestressedBridge>,
+    record: Record,
+    reduced: Arc<ReducedModel>,
+    integrator: GeneralizedAlpha,
+    /// Modal damping a + b ω².
+    damping: Vec<f64>,
+    q: DVector<f64>,
+    v: DVector<f64>,
+    a: DVector<f64>,
+    /// The load's column forces at the state (q, v, a).
+    columns: Vec<f64>,
+    /// The integration's clock (the record's lags by the steps pending).
+    time: f64,
+    steps: usize,
+    pending: Pending,
+    growth: Growth,
+}
+
+impl ReducedTransient {
+    /// Prepares a run at rest in the dead-load state on `reduced`.
+    pub fn new(
+        bridge: Arc<PrestressedBridge>,
+        settings: TransientSettings,
+        rule: StepRule,
+        reduced: Arc<ReducedModel>,
+    ) -> Result<Self, Error> {
+        if !settings.linearised {
+            return Err(InputError::invalid(
+                "run.method",
+                "modal",
+                "direct for the full tangent; the reduced model is for the linearised models (--linearised)",
+            )
+            .into());
+        }
+        let eccentricity = match &settings.load {
+            MovingLoad::Strip(s) => s.eccentricity,
+            MovingLoad::Axles(a) => a.eccentricity,
+        };
+        if eccentricity != reduced.eccentricity {
+            return Err(InputError::invalid(
+                "load.eccentricity",
+                eccentricity,
+                format!(
+                    "the reduced model's track line, {} m (a reduced model is built for one track line)",
+                    reduced.eccentricity
+                ),
+            )
+            .into());
+        }
+        let integrator = integrator(settings.rho_inf)?;
+        let schedule = Schedule::new(&bridge.model, &settings, rule)?;
+        let growth = reduced.growth(&settings.load, schedule.end_time);
+        let d = &bridge.scenario.damping;
+        let damping = reduced
+            .omega2
+            .iter()
+            .map(|w2| d.rayleigh_a + d.rayleigh_b * w2)
+            .collect();
+        let r = reduced.len();
+        let probes = &bridge.probes;
+        let first = probes.sample(
+            &bridge,
+            &vec![0.0; probes.displacement.len()],
+            &vec![0.0; probes.acceleration.len()],
+            0.0,
+            0.0,
+        );
+        let columns = vec![0.0; reduced.columns()];
+        Ok(Self {
+            bridge,
+            record: Record::new(settings, schedule, first),
+            reduced,
+            integrator,
+            damping,
+            q: DVector::zeros(r),
+            v: DVector::zeros(r),
+            a: DVector::zeros(r),
+            columns,
+            time: 0.0,
+            steps: 0,
+            pending: Pending::default(),
+            growth,
+        })
+    }
+
+    /// The reduced model.
+    pub fn reduced(&self) -> &Arc<ReducedModel> {
+        &self.reduced
+    }
+
+    /// Modal coordinates q.
+    pub fn coordinates(&self) -> &DVector<f64> {
+        &self.q
+    }
+
+    /// Whether the observation period is over (and every step recorded).
+    pub fn is_finished(&self) -> bool {
+        self.record.is_finished()
+    }
+
+    /// The live displacement vector at the integration's clock (equations).
+    pub fn displacement(&self) -> Vec<f64> {
+        self.reduced.displacement(&self.q, &self.columns)
+    }
+
+    /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
+    /// Φᵀ) E F and the accelerations P_a Φ Q̈, then checks the growth and records them in
+    /// order.
+    fn flush(&mut self) -> Result<(), SolverError> {
+        let Pending {
+            coordinates,
+            weights,
+            interactions,
+            accelerations,
+            steps,
+        } = std::mem::take(&mut self.pending);
+        let k = steps.len();
+        if k == 0 {
+            return Ok(());
+        }
+        let m = &self.reduced;
+        let r = m.len();
+        let rows = m.rows.nrows();
+        let mut values = vec![0.0_f64; rows * k];
+        let mut out = MatMut::from_column_major_slice_mut(&mut values, rows, k);
+        mul(
+            out.rb_mut(),
+            Accum::Replace,
+            view(&m.rows),
+            MatRef::from_column_major_slice(&coordinates, r, k),
+        );
+        apply_forces(
+            &m.residual_sums,
+            &m.residual_rows,
+            &weights,
+            interactions,
+            &mut values,
+        );
+        let a_rows = m.acceleration_rows.nrows();
+        let mut acc = vec![0.0; a_rows * k];
+        mul(
+            MatMut::from_column_major_slice_mut(&mut acc, a_rows, k),
+            Accum::Replace,
+            view(&m.acceleration_rows),
+            MatRef::from_column_major_slice(&accelerations, r, k),
+        );
+        let p = m.probe_rows;
+        for ((v, a), &(time, step)) in values
+            .chunks_exact(rows)
+            .zip(acc.chunks_exact(a_rows))
+            .zip(&steps)
+        {
+            self.growth
+                .check_largest(largest_magnitude(&v[p..]), time, step)?;
+            let bridge = &self.bridge;
+            self.record
+                .advance_with(|time, front| bridge.probes.sample(bridge, &v[..p], a, time, front));
+        }
+        Ok(())
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<StepOutcome, SolverError> {
+        if self.is_finished() {
+            return Ok(StepOutcome::Finished);
+        }
+        let ga = self.integrator;
+        let dt = self.record.dt;
+        let (t_next, step_next) = (self.time + dt, self.steps + 1);
+        let bad = |e| SolverError::Diverged {
+            time: t_next,
+            step: step_next,
+            cause: format!("invalid integrator state ({e})"),
+        };
+        let m = Arc::clone(&self.reduced);
+        let load = &self.record.settings.load;
+        let t_alpha = self.time + (1.0 - ga.alpha_f) * dt;
+        let loading = m.loading(load, t_alpha);
+        let r = m.len();
+        let (q0, v0, a0) = (self.q.as_slice(), self.v.as_slice(), self.a.as_slice());
+        // Newmark's v_{n+1}, a_{n+1} of a trial q_{n+1}.
+        let update = |q1: &DVector<f64>| -> Result<(DVector<f64>, DVector<f64>), SolverError> {
+            let (mut v1, mut a1) = (DVector::zeros(r), DVector::zeros(r));
+            ga.newmark_update(
+                dt,
+                q0,
+                v0,
+                a0,
+                q1.as_slice(),
+                v1.as_mut_slice(),
+                a1.as_mut_slice(),
+            )
+            .map_err(bad)?;
+            Ok((v1, a1))
+        };
+        let mut q1 = DVector::zeros(r);
+        ga.predictor(dt, q0, v0, a0, q1.as_mut_slice())
+            .map_err(bad)?;
+        let (v1, a1) = update(&q1)?;
+        let (mut qm, mut vm, mut am) = (DVector::zeros(r), DVector::zeros(r), DVector::zeros(r));
+        ga.mid(ga.alpha_f, q0, q1.as_slice(), qm.as_mut_slice())
+            .map_err(bad)?;
+        ga.mid(ga.alpha_f, v0, v1.as_slice(), vm.as_mut_slice())
+            .map_err(bad)?;
+        ga.mid(ga.alpha_m, a0, a1.as_slice(), am.as_mut_slice())
+            .map_err(bad)?;
+        let (c_m, c_c, c_k) = ga.effective_coefficients(dt);
+        // Residual of the balance at the predictor, and the effective matrix.
+        let mut residual = loading.force.clone();
+        let mut diagonal = DVector::zeros(r);
+        for i in 0..r {
+            let (w2, c) = (m.omega2[i], self.damping[i]);
+            residual[i] -= am[i] + c * vm[i] + w2 * qm[i];
+            diagonal[i] = c_m + c_c * c + c_k * w2;
+        }
+        let correction = if loading.moves_mass() {
+            residual -= loading.interaction(&m, [&am, &vm, &qm]);
+            let mut effective = DMatrix::from_diagonal(&diagonal);
+            loading.add_effective(&m, &mut effective, [c_m, c_c, c_k]);
+            let lu = Mat::from_fn(r, r, |i, j| effective[(i, j)]).partial_piv_lu();
+            let x = lu.solve(faer::ColRef::from_slice(residual.as_slice()));
+            let x = DVector::from_iterator(r, x.iter().copied());
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(SolverError::Diverged {
+                    time: t_next,
+                    step: step_next,
+                    cause: "the modal effective matrix is singular; likely the centripetal term λc² buckling the loaded girder".into(),
+                });
+            }
+            x
+        } else {
+            residual.component_div(&diagonal)
+        };
+        q1 += correction;
+        let (v1, a1) = update(&q1)?;
+        if q1.iter().any(|x| !x.is_finite()) {
+            return Err(SolverError::Diverged {
+                time: t_next,
+                step: step_next,
+                cause: "a non-finite modal coordinate (NaN)".into(),
+            });
+        }
+        // The load's column forces at the new state: its weight and its interaction forces.
+        let at_end = m.loading(load, t_next);
+        let mut columns = vec![0.0; m.columns()];
+        let pending = &mut self.pending;
+        if self.growth.moving_mass {
+            at_end.add_interaction_columns(&m, [&a1, &v1, &q1], &mut columns);
+            pending.interactions.extend(columns.iter());
+        }
+        at_end.weight.add_to(&m, &mut columns);
+        pending.steps.push((t_next, step_next));
+        pending.coordinates.extend(q1.iter());
+        pending.accelerations.extend(a1.iter());
+        pending.weights.push(at_end.weight);
+        self.columns = columns;
+        self.q = q1;
+        self.v = v1;
+        self.a = a1;
+        self.time = t_next;
+        self.steps = step_next;
+        if self.pending.steps.len() == RECOVERY_BLOCK || self.record.is_finished_at(self.time) {
+            self.flush()?;
+        }
+        Ok(StepOutcome::Advanced { iterations: 1 })
+    }
+}
+
+impl Stepper for ReducedTransient {
+    fn step(&mut self) -> Result<StepOutcome, SolverError> {
+        ReducedTransient::step(self)
+    }
+    fn progress(&self) -> Progress<'_> {
+        Progress {
+            record: &self.record,
+            modes: Some(self.reduced.len()),
+        }
+    }
+    /// On the reduced model's static response matrices (the run is linearised).
+    fn quasi_static(
+        &self,
+        bridge: &PrestressedBridge,
+        times: &[f64],
+        _linearised: bool,
+    ) -> Result<Vec<Sample>, SolverError> {
+        Ok(self
+            .reduced
+            .quasi_static(bridge, &self.record.settings.load, times))
+    }
+}
