@@ -97,15 +97,16 @@ impl Probe {
 #[derive(Debug, Clone)]
 struct AxialStrain {
     element: usize,
-    points: Vec<(f64, [f64; 3])>,
+    /// EA of the section, N.
+    ea: f64,
+    points: [(f64, [f64; 3]); 3],
 }
 
 impl AxialStrain {
     /// The live axial force from the live slopes `slopes` (u′, v′, w′ at each Gauss point,
     /// in order): EA ε̄ of the total slopes (eq. of [`beam::axial_force`]) less the
     /// dead-load state's.
-    fn live_axial_force(&self, model: &Model, slopes: &[f64], dead_axial: f64) -> f64 {
-        let section = &model.beams[self.element].section;
+    fn live_axial_force(&self, slopes: &[f64], dead_axial: f64) -> f64 {
         let eps: f64 = self
             .points
             .iter()
@@ -115,7 +116,7 @@ impl AxialStrain {
                 w * beam::green_strain(ux, vx, wx)
             })
             .sum();
-        section.e * section.area * eps - dead_axial
+        self.ea * eps - dead_axial
     }
 }
 
@@ -175,18 +176,19 @@ impl Probes {
                         element,
                         &(b.section.e * b.section.i_y * mid.w_xx),
                     ));
-                    let points = gauss_01(3)
-                        .iter()
-                        .map(|&(xi, w)| {
-                            let s = BeamShape::at(xi, b.length);
-                            let p =
-                                [&s.u_x, &s.v_x, &s.w_x].map(|r| Probe::of_beam(model, element, r));
-                            let d = [0, 1, 2].map(|k| p[k].read(dead));
-                            displacement.extend(p);
-                            (w, d)
-                        })
-                        .collect();
-                    AxialStrain { element, points }
+                    let points = std::array::from_fn(|g| {
+                        let (xi, w) = gauss_01(3)[g];
+                        let s = BeamShape::at(xi, b.length);
+                        let p = [&s.u_x, &s.v_x, &s.w_x].map(|r| Probe::of_beam(model, element, r));
+                        let d = [0, 1, 2].map(|k| p[k].read(dead));
+                        displacement.extend(p);
+                        (w, d)
+                    });
+                    AxialStrain {
+                        element,
+                        ea: b.section.e * b.section.area,
+                        points,
+                    }
                 })
                 .collect()
         };
@@ -244,12 +246,7 @@ impl Probes {
             facts
                 .iter()
                 .zip(rows.chunks_exact(BEAM_ROWS))
-                .map(|(f, r)| {
-                    (
-                        r[0],
-                        f.live_axial_force(model, &r[1..], beam_axial[f.element]),
-                    )
-                })
+                .map(|(f, r)| (r[0], f.live_axial_force(&r[1..], beam_axial[f.element])))
                 .unzip()
         };
         let (girder_m2, girder_n) = beams(&self.girder, girder_rows);

@@ -98,8 +98,10 @@ struct TrackElement {
     x0: f64,
     /// Its length, m.
     length: f64,
-    /// The modes' local displacements on it, P_e (12 × modes).
-    local: DMatrix<f64>,
+    /// The modes' track-line displacement Φ̄_i(ξ) = n_i(ξ) P_e of each direction i the
+    /// modes move in, as the coefficients of a cubic in ξ (modes × 4, ξ⁰ first; empty for
+    /// the other directions): a point's rows and their X1-derivatives cost 4 columns.
+    cubics: [DMatrix<f64>; 3],
     /// Its share of the static-correction columns: (column, the row that takes a local
     /// force vector to that column's global force).
     columns: Vec<(usize, Row12)>,
@@ -138,8 +140,11 @@ pub struct ReducedModel {
     pub directions: [bool; 3],
     track: Vec<TrackElement>,
     sums: RunningSums,
-    /// The static correction's columns: the girder equations a track-line load reaches.
+    /// The static correction's columns: the girder equations a track-line load reaches,
+    /// those its weight reaches first.
     columns: Vec<usize>,
+    /// How many columns the weight reaches.
+    weight_columns: usize,
     /// K_T0⁻¹ on those columns (equations × columns), for the full displacement vector.
     flexibility: DMatrix<f64>,
     /// Ω⁻² Φᵀ on the columns (modes × columns).
@@ -184,13 +189,13 @@ fn probe_matrix(probes: &[&Probe], x: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// ∫ over [ξa, ξb] of an element of length ℓ, by 4-point Gauss (exact for the products of
 /// two cubics the strip's terms are): the sum of `f(shape, dX1)` at the points.
-fn integrate(xa: f64, xb: f64, length: f64, mut f: impl FnMut(&BeamShape, f64)) {
+fn integrate(xa: f64, xb: f64, length: f64, mut f: impl FnMut(f64, f64)) {
     let width = xb - xa;
     if width <= 0.0 {
         return;
     }
     for &(g, w) in gauss_01(4) {
-        f(&BeamShape::at(xa + g * width, length), w * width * length);
+        f(xa + g * width, w * width * length);
     }
 }
 
@@ -255,8 +260,9 @@ impl ReducedModel {
         let r = omega2.len();
         let mut participation = vec![[0.0; 3]; r];
         for (&el, p) in girder.iter().zip(&locals) {
-            integrate(0.0, 1.0, model.beams[el].length, |s, dx| {
-                let (n, _, _) = track_rows(s, e);
+            let length = model.beams[el].length;
+            integrate(0.0, 1.0, length, |xi, dx| {
+                let (n, _, _) = track_rows(&BeamShape::at(xi, length), e);
                 for i in 0..3 {
                     let values = n[i].transpose() * p;
                     for (j, v) in values.iter().enumerate() {
@@ -295,18 +301,20 @@ impl ReducedModel {
             .collect();
         let r = kept.len();
         // The local dofs a track-line force reaches, and the equations they scatter to.
-        let reach = {
+        // The local dofs a track-line force reaches in `active` directions (the test
+        // functions' support), and the equations they scatter to.
+        let reach = |active: [bool; 3]| {
             let s = BeamShape::at(0.37, 1.0);
             let (n, _, _) = track_rows(&s, e);
             let mut reach = [false; 12];
-            for i in (0..3).filter(|&i| directions[i]) {
+            for i in (0..3).filter(|&i| active[i]) {
                 for (d, v) in n[i].iter().enumerate() {
                     reach[d] |= *v != 0.0;
                 }
             }
             reach
         };
-        let scatter_rows = |el: usize| -> Vec<(usize, Row12)> {
+        let scatter_rows = |el: usize, reach: [bool; 12]| -> Vec<(usize, Row12)> {
             let s = &model.beam_scatter[el];
             let t = beam::transformation(&model.beams[el].rotation);
             let tm = t.transpose() * &s.map;
@@ -320,17 +328,33 @@ impl ReducedModel {
                 .filter(|(_, row)| row.iter().any(|v| *v != 0.0))
                 .collect()
         };
-        let mut columns: Vec<usize> = girder
+        let equations = |reach: [bool; 12]| -> Vec<usize> {
+            let mut eqs: Vec<usize> = girder
+                .iter()
+                .flat_map(|&el| scatter_rows(el, reach).into_iter().map(|(eq, _)| eq))
+                .collect();
+            eqs.sort_unstable();
+            eqs.dedup();
+            eqs
+        };
+        // The weight's columns first (a load without a moving mass needs no others).
+        let all = equations(reach(directions));
+        let weighed = equations(reach([false, false, true]));
+        let columns: Vec<usize> = weighed
             .iter()
-            .flat_map(|&el| scatter_rows(el).into_iter().map(|(eq, _)| eq))
+            .copied()
+            .chain(
+                all.into_iter()
+                    .filter(|eq| weighed.binary_search(eq).is_err()),
+            )
             .collect();
-        columns.sort_unstable();
-        columns.dedup();
         let column_of = |eq: usize| {
             columns
-                .binary_search(&eq)
-                .unwrap_or_else(|_| unreachable!())
+                .iter()
+                .position(|&c| c == eq)
+                .unwrap_or_else(|| unreachable!())
         };
+        let reach = reach(directions);
         let d = columns.len();
         // Whole-element unit integrals, the tables and the running sums.
         let mut sums = RunningSums {
@@ -343,8 +367,8 @@ impl ReducedModel {
             let length = model.beams[el].length;
             let mut unit = [beam::Mat12::zeros(); 3];
             let mut weight = Row12::zeros();
-            integrate(0.0, 1.0, length, |s, dx| {
-                let (n, nx, nxx) = track_rows(s, e);
+            integrate(0.0, 1.0, length, |xi, dx| {
+                let (n, nx, nxx) = track_rows(&BeamShape::at(xi, length), e);
                 weight += dx * n[2];
                 for i in (0..3).filter(|&i| directions[i]) {
                     unit[0] += dx * n[i] * n[i].transpose();
@@ -352,7 +376,7 @@ impl ReducedModel {
                     unit[2] += dx * n[i] * nxx[i].transpose();
                 }
             });
-            let columns_here: Vec<(usize, Row12)> = scatter_rows(el)
+            let columns_here: Vec<(usize, Row12)> = scatter_rows(el, reach)
                 .into_iter()
                 .map(|(eq, row)| (column_of(eq), row))
                 .collect();
@@ -375,10 +399,29 @@ impl ReducedModel {
                     + local.transpose() * (u * &local);
                 sums.matrices[k].push(next);
             }
+            let cubics = [0, 1, 2].map(|i| {
+                if !directions[i] {
+                    return DMatrix::zeros(0, 0);
+                }
+                // n_i at ξ = 0, 1/3, 2/3, 1, then the cubic through them.
+                let at = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+                    .map(|xi| track_rows(&BeamShape::at(xi, length), e).0[i]);
+                let coefficients: [Row12; 4] = [
+                    at[0],
+                    (-11.0 * at[0] + 18.0 * at[1] - 9.0 * at[2] + 2.0 * at[3]) / 2.0,
+                    (18.0 * at[0] - 45.0 * at[1] + 36.0 * at[2] - 9.0 * at[3]) / 2.0,
+                    (-9.0 * at[0] + 27.0 * at[1] - 27.0 * at[2] + 9.0 * at[3]) / 2.0,
+                ];
+                let mut cubic = DMatrix::zeros(r, 4);
+                for (m, c) in coefficients.iter().enumerate() {
+                    cubic.set_column(m, &(local.transpose() * c));
+                }
+                cubic
+            });
             track.push(TrackElement {
                 x0: x0(el),
                 length,
-                local,
+                cubics,
                 columns: columns_here,
                 column_matrices,
             });
@@ -423,6 +466,7 @@ impl ReducedModel {
             track,
             sums,
             columns,
+            weight_columns: weighed.len(),
             flexibility,
             modal_flexibility,
             rows,
@@ -468,7 +512,7 @@ impl ReducedModel {
             weight: ColumnForce::default(),
             whole: 0..0,
             factors: [0.0; 3],
-            stations: Vec::new(),
+            stations: Stations::default(),
         };
         match load {
             MovingLoad::Strip(s) => {
@@ -500,11 +544,11 @@ impl ReducedModel {
                     // The partly covered elements, integrated.
                     let mut partial = |k: usize, from: f64, to: f64| {
                         let length = self.track[k].length;
-                        integrate(from, to, length, |shape, dx| {
+                        integrate(from, to, length, |xi, dx| {
                             self.station(
                                 &mut out,
                                 k,
-                                shape,
+                                xi,
                                 Weights {
                                     weight: if tm.gravity { s.weight * dx } else { 0.0 },
                                     mass: if tm.inertia { lambda * dx } else { 0.0 },
@@ -540,11 +584,10 @@ impl ReducedModel {
                 for (x, sign) in [(front, 1.0), (tail, -1.0)] {
                     if (0.0..span).contains(&x) && (tm.mass_flux || tm.convective_flux) {
                         let (k, xi) = self.track_at(x);
-                        let shape = BeamShape::at(xi, self.track[k].length);
                         self.station(
                             &mut out,
                             k,
-                            &shape,
+                            xi,
                             Weights {
                                 flux: if tm.mass_flux { sign * lambda * c } else { 0.0 },
                                 convective: if tm.convective_flux {
@@ -569,11 +612,10 @@ impl ReducedModel {
                     }
                     let (k, xi) = self.track_at(x);
                     let m = axle.mass.unwrap_or(axle.load / train.gravity);
-                    let shape = BeamShape::at(xi, self.track[k].length);
                     self.station(
                         &mut out,
                         k,
-                        &shape,
+                        xi,
                         Weights {
                             weight: if tm.gravity { axle.load } else { 0.0 },
                             mass: if tm.inertia { m } else { 0.0 },
@@ -591,15 +633,38 @@ impl ReducedModel {
     /// Adds one point of the track line, on track element `k` with shape functions
     /// `shape`, carrying `w`: its weight to the force, and its moving-mass terms as
     /// rank-one stations (one per direction the modes move in).
-    fn station(&self, out: &mut Loading, k: usize, shape: &BeamShape, w: Weights) {
+    fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
-        let (n, nx, nxx) = track_rows(shape, self.eccentricity);
-        let project =
-            |row: &Row12| t.local.transpose() * DVector::from_column_slice(row.as_slice());
+        let (n, _, _) = track_rows(&BeamShape::at(xi, t.length), self.eccentricity);
+        let l = t.length;
+        // Φ̄_i, Φ̄_i′, Φ̄_i″ from the cubic's coefficients.
+        let powers = [
+            [1.0, xi, xi * xi, xi * xi * xi],
+            [0.0, 1.0 / l, 2.0 * xi / l, 3.0 * xi * xi / l],
+            [0.0, 0.0, 2.0 / (l * l), 6.0 * xi / (l * l)],
+        ];
+        let combine = |out: &mut [f64], cubic: &DMatrix<f64>, d: usize, factor: f64| {
+            if factor == 0.0 {
+                return;
+            }
+            for (m, p) in powers[d].iter().enumerate() {
+                let f = factor * p;
+                if f != 0.0 {
+                    let column = cubic.column(m);
+                    out.iter_mut()
+                        .zip(column.iter())
+                        .for_each(|(o, c)| *o += f * c);
+                }
+            }
+        };
         if w.weight != 0.0 {
-            out.force -= w.weight * project(&n[2]);
+            combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+            // Nonzero on the weight's columns only (the first ones).
             for (c, row) in &t.columns {
-                out.weight.local.push((*c, -w.weight * row.dot(&n[2])));
+                let f = row.dot(&n[2]);
+                if f != 0.0 {
+                    out.weight.local.push((*c, -w.weight * f));
+                }
             }
         }
         if [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
@@ -608,19 +673,22 @@ impl ReducedModel {
         {
             return;
         }
+        let r = self.len();
         for i in (0..3).filter(|&i| self.directions[i]) {
-            let a = project(&n[i]);
-            let (ax, axx) = (project(&nx[i]), project(&nxx[i]));
-            out.stations.push(Station {
-                k,
-                row: n[i],
-                b: [
-                    w.mass * &a,
-                    w.coriolis * &ax + w.flux * &a,
-                    w.centripetal * &axx + w.convective * &ax,
-                ],
-                a,
-            });
+            let cubic = &t.cubics[i];
+            let at = out.stations.a.len();
+            out.stations.a.resize(at + r, 0.0);
+            combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+            let [bm, bc, bk] = &mut out.stations.b;
+            for b in [&mut *bm, &mut *bc, &mut *bk] {
+                b.resize(at + r, 0.0);
+            }
+            combine(&mut bm[at..], cubic, 0, w.mass);
+            combine(&mut bc[at..], cubic, 1, w.coriolis);
+            combine(&mut bc[at..], cubic, 0, w.flux);
+            combine(&mut bk[at..], cubic, 2, w.centripetal);
+            combine(&mut bk[at..], cubic, 1, w.convective);
+            out.stations.points.push((k, n[i]));
         }
     }
 
@@ -666,6 +734,7 @@ impl ReducedModel {
         apply_forces(
             &self.static_sums,
             &self.static_rows,
+            self.weight_columns,
             &forces,
             Vec::new(),
             &mut values,
@@ -719,18 +788,35 @@ struct Weights {
     convective: f64,
 }
 
-/// A rank-one term of the moving mass's matrices over the modes: aᵀ b_M, aᵀ b_C, aᵀ b_K
-/// with a = n_i P_e, the track row of one direction at one point.
-#[derive(Debug, Clone)]
-struct Station {
-    /// The track element.
-    k: usize,
-    /// The track row n_i (its test function).
-    row: Row12,
-    /// n_i P_e.
-    a: DVector<f64>,
-    /// The rows that multiply q̈, q̇ and q.
-    b: [DVector<f64>; 3],
+/// The rank-one terms of the moving mass's matrices over the modes, aᵀ b_M, aᵀ b_C,
+/// aᵀ b_K with a = n_i P_e, the track row of one direction at one point: one per point and
+/// direction, each a run of modes-long slices.
+#[derive(Debug, Clone, Default)]
+struct Stations {
+    /// The track element and the track row n_i (its test function) of each.
+    points: Vec<(usize, Row12)>,
+    /// The a rows, one after the other (modes × stations, column-major).
+    a: Vec<f64>,
+    /// The rows that multiply q̈, q̇ and q, laid out as `a`.
+    b: [Vec<f64>; 3],
+}
+
+impl Stations {
+    /// Each station's a, b_M, b_C, b_K rows.
+    fn iter(&self, r: usize) -> impl Iterator<Item = (&(usize, Row12), &[f64], [&[f64]; 3])> {
+        self.points.iter().enumerate().map(move |(i, p)| {
+            let range = i * r..(i + 1) * r;
+            (
+                p,
+                &self.a[range.clone()],
+                [0, 1, 2].map(|k| &self.b[k][range.clone()]),
+            )
+        })
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A force on the static-correction columns: a multiple of the running sums of a unit
@@ -791,11 +877,18 @@ impl ColumnForce {
 fn apply_forces(
     sums: &DMatrix<f64>,
     matrix: &DMatrix<f64>,
+    weight_columns: usize,
     forces: &[ColumnForce],
     mut dense: Vec<f64>,
     values: &mut [f64],
 ) {
-    let (rows, d, k) = (matrix.nrows(), matrix.ncols(), forces.len());
+    let (rows, k) = (matrix.nrows(), forces.len());
+    // Without dense forces only the weight's columns (the first ones) are loaded.
+    let d = if dense.is_empty() {
+        weight_columns
+    } else {
+        matrix.ncols()
+    };
     let local: usize = forces.iter().map(|f| f.local.len()).sum();
     let product = !dense.is_empty() || 8 * local > d * k;
     if product {
@@ -808,7 +901,7 @@ fn apply_forces(
         mul(
             MatMut::from_column_major_slice_mut(values, rows, k),
             Accum::Add,
-            view(matrix),
+            MatRef::from_column_major_slice(&matrix.as_slice()[..rows * d], rows, d),
             MatRef::from_column_major_slice(&dense, d, k),
         );
     }
@@ -829,13 +922,13 @@ struct Loading {
     /// Their factors: λ, 2cλ, c²λ (zero where the term is off).
     factors: [f64; 3],
     /// Every other moving-mass term.
-    stations: Vec<Station>,
+    stations: Stations,
 }
 
 impl Loading {
     /// Whether it carries a moving mass.
     fn moves_mass(&self) -> bool {
-        !self.stations.is_empty()
+        !self.stations.points.is_empty()
             || (!self.whole.is_empty() && self.factors.iter().any(|f| *f != 0.0))
     }
 
@@ -855,9 +948,10 @@ impl Loading {
                 out.gemv(1.0, &m, x, 1.0);
             }
         }
-        for s in &self.stations {
-            let value: f64 = s.b.iter().zip(x).map(|(b, x)| b.dot(x)).sum();
-            out.axpy(value, &s.a, 1.0);
+        let r = model.len();
+        for (_, a, b) in self.stations.iter(r) {
+            let value: f64 = b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum();
+            out.iter_mut().zip(a).for_each(|(o, a)| *o += value * a);
         }
         out
     }
@@ -869,20 +963,23 @@ impl Loading {
                 *effective += *c * m;
             }
         }
-        let s = self.stations.len();
+        let s = self.stations.points.len();
         if s == 0 {
             return;
         }
         let r = model.len();
-        let a = DMatrix::from_fn(s, r, |i, j| self.stations[i].a[j]);
-        let b = DMatrix::from_fn(s, r, |i, j| {
-            (0..3).map(|k| c[k] * self.stations[i].b[k][j]).sum()
-        });
+        let stations = &self.stations;
+        let mut b = vec![0.0; r * s];
+        for (k, c) in c.iter().enumerate() {
+            b.iter_mut()
+                .zip(&stations.b[k])
+                .for_each(|(x, y)| *x += c * y);
+        }
         mul(
             view_mut(effective),
             Accum::Add,
-            view(&a).transpose(),
-            view(&b),
+            MatRef::from_column_major_slice(&stations.a, r, s),
+            MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
     }
 
@@ -902,10 +999,10 @@ impl Loading {
                     .sum::<f64>();
             }
         }
-        for s in &self.stations {
-            let value: f64 = (0..3).map(|k| s.b[k].dot(x[k])).sum();
-            for (c, row) in &model.track[s.k].columns {
-                columns[*c] -= value * row.dot(&s.row);
+        for (&(k, n), _, b) in self.stations.iter(model.len()) {
+            let value: f64 = b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum();
+            for (c, row) in &model.track[k].columns {
+                columns[*c] -= value * row.dot(&n);
             }
         }
     }
@@ -1065,6 +1162,7 @@ impl ReducedTransient {
         apply_forces(
             &m.residual_sums,
             &m.residual_rows,
+            m.weight_columns,
             &weights,
             interactions,
             &mut values,
