@@ -10,6 +10,7 @@ use tiedarch::analyses::modal::{self, Mode};
 use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
 use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
+use tiedarch::atomic_file::write_atomically;
 use tiedarch::error::{Error, InputError};
 use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
@@ -316,7 +317,12 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
         Ok(image) => image,
         Err(e) => return Ok(Err(e)),
     };
-    if let Err(e) = image.save(&args.out) {
+    let mut png = std::io::Cursor::new(Vec::new());
+    let written = image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| e.to_string())
+        .and_then(|()| write_atomically(&args.out, png.get_ref()).map_err(|e| e.to_string()));
+    if let Err(e) = written {
         return Err(bad(
             "--out",
             args.out.display().to_string(),
@@ -539,7 +545,7 @@ fn run(command: Command) -> Result<(), Error> {
                     text.push_str(&sweep::csv_line(r));
                     text.push('\n');
                 }
-                std::fs::write(&path, text).map_err(|e| {
+                write_atomically(&path, text).map_err(|e| {
                     InputError::invalid("--csv", path.display(), format!("a writable path ({e})"))
                 })?;
             }
@@ -654,12 +660,12 @@ fn run(command: Command) -> Result<(), Error> {
                     text.push_str(&envelope::csv_line(p));
                     text.push('\n');
                 }
-                std::fs::write(&path, text).map_err(|e| {
+                write_atomically(&path, text).map_err(|e| {
                     InputError::invalid("--csv", path.display(), format!("a writable path ({e})"))
                 })?;
             }
             if let Some(path) = svg {
-                std::fs::write(&path, envelope::svg(&result)).map_err(|e| {
+                write_atomically(&path, envelope::svg(&result)).map_err(|e| {
                     InputError::invalid("--svg", path.display(), format!("a writable path ({e})"))
                 })?;
             }
@@ -1030,7 +1036,7 @@ fn write_history(
     reference: &[tiedarch::analyses::responses::Sample],
 ) -> Result<(), Error> {
     let text = tiedarch::analyses::responses::history_csv(history, reference);
-    std::fs::write(path, text).map_err(|e| {
+    write_atomically(path, text).map_err(|e| {
         InputError::invalid(
             "--history",
             path.display(),
@@ -1076,7 +1082,7 @@ fn write_distributions(
             o(&d.hanger_n[i])
         ));
     }
-    std::fs::write(path, text).map_err(|e| {
+    write_atomically(path, text).map_err(|e| {
         InputError::invalid(
             "--distributions",
             path.display(),

@@ -5,6 +5,8 @@
 
 pub mod analyses;
 pub mod assembly;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod atomic_file;
 pub mod elements;
 pub mod error;
 pub mod loads;

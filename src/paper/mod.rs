@@ -16,6 +16,7 @@ use crate::analyses::dynamic_amplification::{Dafs, Distributions};
 use crate::analyses::modal::Mode;
 use crate::analyses::passage::Peak;
 use crate::analyses::sweep::{self, Case, Speed, Variant};
+use crate::atomic_file::write_atomically;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::{Method, Scenario};
@@ -390,7 +391,7 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
             }
             .unwrap_or_else(|e| failed(job, key.clone(), &e));
             if let Ok(text) = serde_json::to_string(&o) {
-                let _ = std::fs::write(file, text);
+                let _ = write_atomically(file, text);
             }
             bar.inc(1);
             Ok(o)
@@ -443,7 +444,7 @@ pub fn reproduce(options: &Options) -> Result<PathBuf, Error> {
         compute_s,
         start.elapsed().as_secs_f64(),
     );
-    std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
+    write_atomically(&path, text).map_err(|e| io_error(&path, e))?;
     Ok(path)
 }
 

@@ -2,6 +2,7 @@
 //! SVG, and written as long-format CSV. One palette: the same colour for the same model in
 //! every figure.
 
+use crate::atomic_file::{write_atomically, write_atomically_with};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -465,12 +466,21 @@ impl Figure {
         let size = self.size();
         let png = dir.join(format!("{}.png", self.stem));
         let svg = dir.join(format!("{}.svg", self.stem));
-        draw_figure(BitMapBackend::new(&png, size).into_drawing_area(), self)
-            .map_err(|e| format!("{}: {e}", png.display()))?;
-        draw_figure(SVGBackend::new(&svg, size).into_drawing_area(), self)
-            .map_err(|e| format!("{}: {e}", svg.display()))?;
+        // plotters writes to a path: it is handed the temporary one (atomic_file).
+        write_atomically_with(&png, |tmp| {
+            draw_figure(BitMapBackend::new(tmp, size).into_drawing_area(), self)
+                .map_err(|e| std::io::Error::other(e.to_string()))
+        })
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+        let mut text = String::new();
+        draw_figure(
+            SVGBackend::with_string(&mut text, size).into_drawing_area(),
+            self,
+        )
+        .map_err(|e| format!("{}: {e}", svg.display()))?;
+        write_atomically(&svg, text).map_err(|e| format!("{}: {e}", svg.display()))?;
         let csv = dir.join(format!("{}.csv", self.stem));
-        std::fs::write(&csv, self.csv()).map_err(|e| format!("{}: {e}", csv.display()))
+        write_atomically(&csv, self.csv()).map_err(|e| format!("{}: {e}", csv.display()))
     }
 
     /// Every plotted point, one line each: panel, series, x, y (the panel's axis labels
