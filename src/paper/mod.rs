@@ -316,6 +316,28 @@ fn failed(job: &Job, key: String, e: &Error) -> Outcome {
     }
 }
 
+/// Reads the cache entry of `key` from `file`: `Ok(None)` where there is none, the outcome
+/// where the file parses and holds that key, and otherwise what is wrong with it (the
+/// caller recomputes the passage; an entry is never trusted on its file name alone).
+pub fn read_cache_entry(file: &Path, key: &str) -> Result<Option<Outcome>, String> {
+    match std::fs::read_to_string(file) {
+        Ok(text) => parse_cache_entry(&text, key).map(Some),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("unreadable: {e}")),
+    }
+}
+
+/// Parses a cache entry's text: the outcome where it is a whole entry of `key`, else what
+/// is wrong with it.
+pub fn parse_cache_entry(text: &str, key: &str) -> Result<Outcome, String> {
+    let outcome: Outcome =
+        serde_json::from_str(text).map_err(|e| format!("not a cache entry: {e}"))?;
+    if outcome.key != key {
+        return Err("it holds another passage's key".to_string());
+    }
+    Ok(outcome)
+}
+
 /// Runs (or reads from the cache) every job, in parallel, with a progress bar.
 pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Results, Error> {
     use rayon::prelude::*;
@@ -336,10 +358,21 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
     let mut todo = Vec::new();
     for (job, key) in &unique {
         let file = cache.join(format!("{}.json", hash(key)));
-        let cached = std::fs::read_to_string(&file)
-            .ok()
-            .and_then(|t| serde_json::from_str::<Outcome>(&t).ok())
-            .filter(|o| o.key == *key && (o.trace.is_some() || !job.history));
+        let cached = match read_cache_entry(&file, key) {
+            Ok(o) => o.filter(|o| o.trace.is_some() || !job.history),
+            Err(why) => {
+                let then = if options.cache_only {
+                    "left out"
+                } else {
+                    "recomputed"
+                };
+                eprintln!(
+                    "warning: cache entry {} not used ({why}); the passage is {then}",
+                    file.display()
+                );
+                None
+            }
+        };
         match cached {
             Some(o) => {
                 outcomes.insert(key.clone(), o);
@@ -542,6 +575,30 @@ mod tests {
         }
         let csv = std::fs::read_to_string(dir.join("t.csv")).unwrap();
         assert!(csv.contains("\"MFM\",0.57,2"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_cache_entry_cut_short_or_of_another_key_is_not_used() {
+        let dir = std::env::temp_dir().join(format!("tiedarch-cache-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("entry.json");
+        assert_eq!(read_cache_entry(&file, "k").map(|o| o.is_none()), Ok(true));
+        let job = Job::new(&[], MassModel::Mfm, 0.38, 1.0, Solver::Modal);
+        let e = InputError::invalid("x", 1, "y").into();
+        let text = serde_json::to_string(&failed(&job, "k".into(), &e)).unwrap();
+        std::fs::write(&file, &text).unwrap();
+        assert_eq!(read_cache_entry(&file, "k").unwrap().unwrap().key, "k");
+        let other = read_cache_entry(&file, "another").unwrap_err();
+        assert!(other.contains("another passage's key"), "{other}");
+        std::fs::write(&file, &text[..text.len() / 2]).unwrap();
+        let cut = read_cache_entry(&file, "k").unwrap_err();
+        assert!(cut.starts_with("not a cache entry"), "{cut}");
+        assert!(
+            read_cache_entry(&dir, "k")
+                .unwrap_err()
+                .starts_with("unreadable")
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
