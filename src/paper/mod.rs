@@ -601,4 +601,15 @@ mod tests {
         );
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    /// Found by the cache property (tests/parsers.rs): serde_json's default float parser
+    /// read 998.3419662934555 back as 998.3419662934556, so a figure drawn from the cache
+    /// differed in the last place from the run that wrote it (fixed with serde_json's
+    /// `float_roundtrip`).
+    #[test]
+    fn issue14_a_cache_entry_read_a_float_back_one_unit_off() {
+        let text = r#"{"key":"k","sets":[],"model":"mfm","theta":998.3419662934555,"alpha":0.0,"speed_mps":0.0,"lp_ratio":1.0,"solver":"modal","f1_hz":0.325,"diverged":false,"failed":null,"diverged_at_s":null,"message":null,"steps":0,"dt_s":0.01,"wall_s":0.5,"daf":{},"peaks":[],"distributions":null,"trace":null}"#;
+        let o = parse_cache_entry(text, "k").unwrap();
+        assert_eq!(o.theta.to_bits(), 998.3419662934555f64.to_bits());
+    }
 }
