@@ -169,3 +169,13 @@ fn axle_layouts() {
         &["axle[0].load", "-250000", "greater than 0 N"],
     );
 }
+
+/// Found while pinning an axle found by the train property (tests/parsers.rs): a value out
+/// of range was echoed as TOML writes it, `1e300` as 301 digits; messages now show `1e300`.
+#[test]
+fn issue14_an_error_echoed_1e300_as_301_digits() {
+    rejects(
+        &["modal", "--set", "bridge.span=1e300"],
+        &["`bridge.span`: 1e300 (allowed: a number from 50 to 600 m)"],
+    );
+}

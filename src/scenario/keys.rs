@@ -485,9 +485,18 @@ pub fn allowed(spec: &KeySpec) -> String {
     }
 }
 
+/// A value as an error message shows it: numbers in Rust's shortest round-trip form
+/// (`1e300`, where TOML's own form has 301 digits), anything else as TOML writes it.
+pub fn shown(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => format!("{x:?}"),
+        v => v.to_string(),
+    }
+}
+
 /// Checks a TOML value against its key's type and range.
 pub fn check(spec: &KeySpec, value: &toml::Value) -> Result<(), InputError> {
-    let bad = || InputError::invalid(spec.key, value.to_string(), allowed(spec));
+    let bad = || InputError::invalid(spec.key, shown(value), allowed(spec));
     match (spec.kind, value) {
         (KeyKind::Float { min, max, min_open }, v) => {
             let x = match v {
