@@ -166,7 +166,11 @@ fn axle_layouts() {
             "--axles",
             &bad,
         ],
-        &["axle[0].load", "-250000", "greater than 0 N"],
+        &[
+            "axle[0].load",
+            "-250000",
+            "greater than 0 and at most 100000000 N",
+        ],
     );
 }
 

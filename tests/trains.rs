@@ -340,3 +340,24 @@ fn envelope_command_rejects_bad_input_with_exit_code_2() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+/// Found by the train property (tests/parsers.rs): an axle 1e300 m behind the front was accepted, and a
+/// passage of that train ended as a numerical failure (exit 3) with a 300-digit L_p/L.
+#[test]
+fn issue14_an_axle_1e300_m_behind_the_front_was_accepted() {
+    let text = "[[axle]]\nposition = 0.0\nload = 1e5\n[[axle]]\nposition = 1e300\nload = 1e5\n";
+    let e = AxleTrain::parse_layout("far.toml", text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid value for `axle[1].position`: 1e300 (allowed: a number from 0 to 10000 m)"
+    );
+}
+
+/// Found by the train property (tests/parsers.rs): an axle load of 1e300 N was accepted, and its passage
+/// ended in a NaN residual (exit 3).
+#[test]
+fn issue14_an_axle_load_of_1e300_n_was_accepted() {
+    let e = AxleTrain::parse_layout("heavy.toml", "[[axle]]\nposition = 0.0\nload = 1e300\n")
+        .unwrap_err();
+    assert!(e.to_string().contains("`axle[0].load`: 1e300"), "{e}");
+}

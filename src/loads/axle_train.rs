@@ -6,6 +6,7 @@
 use super::moving_strip::{ElementLoad, PointMass, Terms, add_point_mass};
 use crate::error::InputError;
 use crate::model::Model;
+use crate::scenario::keys::{self, KeyKind, KeySpec};
 use serde::{Deserialize, Serialize};
 
 /// One axle.
@@ -36,6 +37,58 @@ pub struct AxleTrain {
     pub terms: Terms,
 }
 
+/// The fields of an `[[axle]]` table with their ranges, checked as scenario keys are: an
+/// axle at most 10 km behind the front (the longest beam span a scenario allows; no train
+/// is longer), loads up to 1e8 N (`load.p`'s bound per metre; real axles carry under
+/// 0.5 MN), masses up to 1e7 kg.
+pub const AXLE_FIELDS: [KeySpec; 3] = [
+    KeySpec {
+        key: "position",
+        kind: KeyKind::Float {
+            min: 0.0,
+            max: 10_000.0,
+            min_open: false,
+        },
+        unit: "m",
+        meaning: "distance of the axle behind the train's front",
+        default: "-",
+    },
+    KeySpec {
+        key: "load",
+        kind: KeyKind::Float {
+            min: 0.0,
+            max: 1e8,
+            min_open: true,
+        },
+        unit: "N",
+        meaning: "axle load",
+        default: "-",
+    },
+    KeySpec {
+        key: "mass",
+        kind: KeyKind::Float {
+            min: 0.0,
+            max: 1e7,
+            min_open: false,
+        },
+        unit: "kg",
+        meaning: "axle mass moving with the load",
+        default: "load / g",
+    },
+];
+
+/// Checks one field of axle `i` against its range; the error names `axle[i].field`.
+fn check_field(i: usize, spec: &KeySpec, value: f64) -> Result<(), InputError> {
+    keys::check(spec, &toml::Value::Float(value)).map_err(|_| {
+        let shown = keys::shown(&toml::Value::Float(value));
+        InputError::invalid(
+            format!("axle[{i}].{}", spec.key),
+            shown,
+            keys::allowed(spec),
+        )
+    })
+}
+
 /// An axle layout file: `[[axle]]` tables with `position`, `load`, optional `mass`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -56,26 +109,11 @@ impl AxleTrain {
                     .join(" "),
             })?;
         for (i, a) in layout.axle.iter().enumerate() {
-            if !(a.position.is_finite() && a.position >= 0.0) {
-                return Err(InputError::invalid(
-                    format!("axle[{i}].position"),
-                    a.position,
-                    "a distance behind the front of at least 0 m",
-                ));
-            }
-            if !(a.load.is_finite() && a.load > 0.0) {
-                return Err(InputError::invalid(
-                    format!("axle[{i}].load"),
-                    a.load,
-                    "a load greater than 0 N",
-                ));
-            }
-            if let Some(m) = a.mass.filter(|m| !(m.is_finite() && *m >= 0.0)) {
-                return Err(InputError::invalid(
-                    format!("axle[{i}].mass"),
-                    m,
-                    "a mass of at least 0 kg",
-                ));
+            let [position, load, mass] = &AXLE_FIELDS;
+            check_field(i, position, a.position)?;
+            check_field(i, load, a.load)?;
+            if let Some(m) = a.mass {
+                check_field(i, mass, m)?;
             }
         }
         if layout.axle.is_empty() {
