@@ -933,19 +933,25 @@ impl Loading {
     }
 
     /// The whole elements' part of one of the moving mass's matrices over the modes
-    /// (k: 0 mass, 1 Coriolis, 2 centripetal), None where it has none.
-    fn whole(&self, model: &ReducedModel, k: usize) -> Option<DMatrix<f64>> {
+    /// (k: 0 mass, 1 Coriolis, 2 centripetal) as f (S_hi − S_lo) of two running sums,
+    /// None where it has none.
+    fn whole<'m>(
+        &self,
+        model: &'m ReducedModel,
+        k: usize,
+    ) -> Option<(f64, &'m DMatrix<f64>, &'m DMatrix<f64>)> {
         let (lo, hi) = (self.whole.start, self.whole.end);
         let sums = &model.sums.matrices[k];
-        (self.factors[k] != 0.0 && hi > lo).then(|| self.factors[k] * (&sums[hi] - &sums[lo]))
+        (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
     }
 
     /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes.
     fn interaction(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> DVector<f64> {
         let mut out = DVector::zeros(model.len());
         for (k, x) in x.iter().enumerate() {
-            if let Some(m) = self.whole(model, k) {
-                out.gemv(1.0, &m, x, 1.0);
+            if let Some((f, hi, lo)) = self.whole(model, k) {
+                out.gemv(f, hi, x, 1.0);
+                out.gemv(-f, lo, x, 1.0);
             }
         }
         let r = model.len();
@@ -959,8 +965,12 @@ impl Loading {
     /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`.
     fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
         for (k, c) in c.iter().enumerate() {
-            if let Some(m) = self.whole(model, k) {
-                *effective += *c * m;
+            if let Some((f, hi, lo)) = self.whole(model, k) {
+                let f = c * f;
+                effective
+                    .iter_mut()
+                    .zip(hi.iter().zip(lo.iter()))
+                    .for_each(|(e, (h, l))| *e += f * (h - l));
             }
         }
         let s = self.stations.points.len();
