@@ -17,7 +17,7 @@
 //! browser frame loop all drive the same object.
 
 use super::generalized_alpha::GeneralizedAlpha;
-use super::linear::{LinearSolver, multiply};
+use super::linear::{Factorization, LinearSolver, multiply};
 use super::static_newton::norm;
 use crate::analyses::prestressed::PrestressedBridge;
 use crate::analyses::responses::{self, Sample};
@@ -384,6 +384,8 @@ pub struct Transient {
     integrator: GeneralizedAlpha,
     damping: SparseMatrix,
     solver: LinearSolver,
+    /// The effective matrix's factorisation where it is the same every step.
+    effective: Option<Arc<Factorization>>,
     u: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
@@ -422,6 +424,7 @@ impl Transient {
             integrator,
             damping,
             solver: LinearSolver::new(),
+            effective: None,
             u: vec![0.0; n],
             v: vec![0.0; n],
             a: vec![0.0; n],
@@ -530,7 +533,10 @@ impl Transient {
         ga.predictor(dt, &self.u, &self.v, &self.a, &mut u1)
             .map_err(bad)?;
         let (c_m, c_c, c_k) = ga.effective_coefficients(dt);
-        let mut factorization = None;
+        // Linearised without a moving mass, the effective matrix is the same every step:
+        // factorised once per passage.
+        let constant = self.record.settings.linearised && !self.growth.moving_mass;
+        let mut factorization = if constant { self.effective.clone() } else { None };
         let mut last = f64::INFINITY;
         for iteration in 0..MAX_ITERATIONS {
             ga.newmark_update(dt, &self.u, &self.v, &self.a, &u1, &mut v1, &mut a1)
@@ -611,9 +617,13 @@ impl Transient {
                         .assembler
                         .add_beam_local_matrix(model, values, l.element, &local, 1.0);
                 }
-                factorization = Some(self.solver.lu(&j, "generalized-α effective matrix").map_err(|e| {
+                let f = Arc::new(self.solver.lu(&j, "generalized-α effective matrix").map_err(|e| {
                     diverged(t_next, step_next, format!("{e}; likely the centripetal term λc² buckling the loaded girder"))
                 })?);
+                if constant {
+                    self.effective = Some(Arc::clone(&f));
+                }
+                factorization = Some(f);
             }
             if let Some(f) = &factorization {
                 f.solve_in_place(&mut residual);
