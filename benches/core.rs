@@ -113,7 +113,11 @@ fn reduced(c: &mut Criterion) {
         method: Method::Modal,
         ..TransientSettings::train(&bridge, &hslm, model.terms(), 300.0 / 3.6, true)
     };
-    let cutoff = reduced::cutoff_hz(&strip(MassModel::Mfm, Method::Modal), facts.rule);
+    let cutoff = reduced::cutoff_hz(
+        &strip(MassModel::Mfm, Method::Modal),
+        facts.rule,
+        bridge.model.span,
+    );
     c.bench_function("paper-300 reduced model (modes below 6 f6, tables)", |b| {
         b.iter(|| ReducedModel::new(black_box(&bridge), cutoff).unwrap())
     });

@@ -14,6 +14,7 @@ use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
+use tiedarch::scenario::Method;
 use tiedarch::solvers::linear::multiply;
 use tiedarch::solvers::transient::{StepOutcome, Transient, TransientSettings};
 
@@ -239,29 +240,47 @@ fn energy_is_conserved_in_free_vibration_without_dissipation() {
 fn long_strip_beyond_the_centripetal_buckling_speed_is_reported() {
     // With the whole span loaded, the centripetal term λc² ∂²w/∂X1² acts as a compressive
     // force λc²: the frozen girder buckles at c_E = sqrt(π²EI / (λL²)) (spec "Stability at
-    // high speed"). A strip four spans long keeps the span loaded: below c_E the passage
-    // stays bounded, above it the growth is detected and reported, not drawn.
+    // high speed"). The reduced model's stability limit is that speed (Rayleigh-Ritz on the
+    // beam's sine modes: exact but for the mesh); a strip four spans long keeps the span
+    // loaded: below c_E the passage stays bounded, above it no DAF is computed and the row
+    // says why; run all the same, the growth is detected and reported, not drawn.
     let v = beam(&["load.lp_ratio=4"]);
     let b = &v.bridge.scenario.beam;
     let lambda = v.bridge.scenario.load.p / v.bridge.scenario.steel.gravity;
     let c_e = std::f64::consts::PI * (b.ei / (lambda * b.span * b.span)).sqrt();
+    let limit = v.facts.stability_limit(&v.bridge, lambda).unwrap().unwrap();
+    println!("c_E = {c_e:.3} m/s, the reduced model's limit {limit:.3} m/s");
+    assert!((limit / c_e - 1.0).abs() < 5e-3, "{limit} against {c_e}");
+    let case = |factor: f64, method| Case {
+        model: MassModel::NsaC,
+        speed: Speed::MetresPerSecond(factor * c_e),
+        lp_ratio: None,
+        linearised: true,
+        method: Some(method),
+    };
     let passage = |factor: f64| {
-        let case = Case {
-            model: MassModel::NsaC,
-            speed: Speed::MetresPerSecond(factor * c_e),
-            lp_ratio: None,
-            linearised: true,
-            method: None,
-        };
-        run_case(&v, &case, &|| false).unwrap().0
+        run_case(&v, &case(factor, Method::Modal), &|| false)
+            .unwrap()
+            .0
     };
     let below = passage(0.7);
     assert_eq!(below.status, "ok", "{:?}", below.message);
+    assert_eq!(below.stability_limit_mps, Some(limit));
     let above = passage(1.3);
-    assert_eq!(above.status, "diverged");
+    assert_eq!(above.status, "unstable");
     let message = above.message.unwrap();
-    println!("c_E = {c_e:.1} m/s; at 1.3 c_E: {message}");
-    assert!(message.contains("centripetal"), "{message}");
+    assert!(message.contains("stability limit"), "{message}");
+    assert!(above.daf.girder_u3_050.is_none() && above.steps == 0);
+    for method in [Method::Direct, Method::Modal] {
+        let settings = TransientSettings {
+            method,
+            ..TransientSettings::strip(&v.bridge, MassModel::NsaC.terms(), 1.3 * c_e, 4.0, true)
+        };
+        let run = passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap();
+        let message = run.diverged.expect("NSA-C past c_E diverges").to_string();
+        println!("{}: at 1.3 c_E: {message}", method.name());
+        assert!(message.contains("centripetal"), "{message}");
+    }
 }
 
 #[test]

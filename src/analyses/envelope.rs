@@ -224,8 +224,8 @@ pub fn run_point(
         method: spec.method,
         ..TransientSettings::train(&variant.bridge, train, spec.model.terms(), speed, true)
     };
-    let cutoff =
-        (spec.method == Method::Modal).then(|| reduced::cutoff_hz(&settings, variant.facts.rule));
+    let cutoff = (spec.method == Method::Modal)
+        .then(|| reduced::cutoff_hz(&settings, variant.facts.rule, variant.bridge.model.span));
     let mut stepper = variant.facts.stepper(&variant.bridge, settings)?;
     let diverged = passage::step_to_end(stepper.as_mut(), cancel)?;
     let progress = stepper.progress();

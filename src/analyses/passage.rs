@@ -87,7 +87,7 @@ impl ModalFacts {
         Ok(match settings.method {
             Method::Direct => Box::new(Transient::new(Arc::clone(bridge), settings, self.rule)?),
             Method::Modal => {
-                let cutoff = reduced::cutoff_hz(&settings, self.rule);
+                let cutoff = reduced::cutoff_hz(&settings, self.rule, bridge.model.span);
                 let model = self.reduced(bridge, cutoff)?;
                 Box::new(ReducedTransient::new(
                     Arc::clone(bridge),
@@ -97,6 +97,18 @@ impl ModalFacts {
                 )?)
             }
         })
+    }
+
+    /// The moving mass's stability limit of the whole span loaded with `lambda` kg/m
+    /// ([`ReducedModel::stability_limit`]) on the reduced model at the lowest default
+    /// cut-off, m/s.
+    pub fn stability_limit(
+        &self,
+        bridge: &PrestressedBridge,
+        lambda: f64,
+    ) -> Result<Option<f64>, Error> {
+        let cutoff = reduced::DEFAULT_CUTOFF_OVER_SIXTH / self.rule.sixth_period;
+        Ok(self.reduced(bridge, cutoff)?.stability_limit(lambda))
     }
 
     /// α = c / (2 f1 L).
@@ -139,6 +151,24 @@ pub struct PassageResult {
     pub modes: Option<usize>,
     /// Wall-clock time, s.
     pub wall_s: f64,
+}
+
+impl PassageResult {
+    /// A passage that was not run: no step, no DAF.
+    pub fn not_run() -> Self {
+        Self {
+            dt: 0.0,
+            steps: 0,
+            diverged: None,
+            dafs: None,
+            distributions: None,
+            peaks: Vec::new(),
+            history: Vec::new(),
+            reference: Vec::new(),
+            modes: None,
+            wall_s: 0.0,
+        }
+    }
 }
 
 /// Runs a whole passage with the settings' method. `cancel` is polled between steps

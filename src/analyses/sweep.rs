@@ -137,7 +137,15 @@ pub struct Row {
     pub peak_frequencies_hz: Vec<f64>,
     /// The same peaks with their amplitudes and the modes they match.
     pub peaks: Vec<Peak>,
-    /// "ok" or "diverged".
+    /// The moving mass's stability limit with the whole span loaded, m/s (strips with the
+    /// centripetal term).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability_limit_mps: Option<f64>,
+    /// The same as ϑ (tied-arch scenarios).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability_limit_theta: Option<f64>,
+    /// "ok", "diverged", or "unstable" (a whole-span strip past the stability limit: not
+    /// run).
     pub status: &'static str,
     /// Why it diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -208,12 +216,26 @@ pub fn run_case_with(
     }
     let ga = transient::integrator(settings.rho_inf)?;
     let method = settings.method;
-    let result = passage::run(
-        Arc::clone(&variant.bridge),
-        &variant.facts,
-        settings,
-        cancel,
-    )?;
+    // A strip with the centripetal term that covers the whole span: past the loaded
+    // bridge's stability limit no DAF is a design value, and none is computed.
+    let stability_limit = match &settings.load {
+        MovingLoad::Strip(strip) if strip.terms.centripetal => {
+            variant.facts.stability_limit(&variant.bridge, strip.mass)?
+        }
+        _ => None,
+    };
+    let unstable = stability_limit
+        .filter(|&c| lp_ratio >= 1.0 && settings.load.speed() > c && axles.is_none());
+    let result = match unstable {
+        Some(_) => PassageResult::not_run(),
+        None => passage::run(
+            Arc::clone(&variant.bridge),
+            &variant.facts,
+            settings,
+            cancel,
+        )?,
+    };
+    let speed_scale = variant.bridge.properties.as_ref().map(|p| p.speed_scale);
     let row = Row {
         scenario: scenario.name.clone(),
         sets: variant.sets.clone(),
@@ -236,12 +258,22 @@ pub fn run_case_with(
         alpha: variant.facts.alpha(speed, variant.bridge.model.span),
         peak_frequencies_hz: result.peaks.iter().map(|p| p.frequency_hz).collect(),
         peaks: result.peaks.clone(),
-        status: if result.diverged.is_some() {
+        stability_limit_mps: stability_limit,
+        stability_limit_theta: stability_limit.zip(speed_scale).map(|(c, s)| c / s),
+        status: if unstable.is_some() {
+            "unstable"
+        } else if result.diverged.is_some() {
             "diverged"
         } else {
             "ok"
         },
-        message: result.diverged.as_ref().map(|e| e.to_string()),
+        message: match unstable {
+            Some(c) => Some(format!(
+                "beyond the moving mass's stability limit with the whole span loaded, c = {c:.1} m/s{}: past it the centripetal term λc² leaves the loaded bridge no stable equilibrium, so no DAF is a design value (none computed)",
+                speed_scale.map_or(String::new(), |s| format!(" (ϑ = {:.3})", c / s))
+            )),
+            None => result.diverged.as_ref().map(|e| e.to_string()),
+        },
         wall_s: result.wall_s,
     };
     Ok((row, result))

@@ -52,11 +52,18 @@ use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
 use std::sync::Arc;
 
-/// The default cut-off of the modal basis over the sixth mode's frequency f6 (the mode
-/// whose period sets the time step, dt ≤ T6/20): 4.76 Hz on paper-300. Lower cut-offs
+/// The lowest default cut-off of the modal basis over the sixth mode's frequency f6 (the
+/// mode whose period sets the time step, dt ≤ T6/20): 4.76 Hz on paper-300. Lower cut-offs
 /// converge unevenly for the moving-mass models (SA at ϑ = 0.38: crown DAF +0.35 % at
 /// 1.98 Hz, −0.65 % at 2.38 Hz; see the README's "Reduced model").
 pub const DEFAULT_CUTOFF_OVER_SIXTH: f64 = 6.0;
+
+/// Modes up to this multiple of the load's crossing frequency c/L respond to it
+/// dynamically: the default cut-off is at least this high. Measured on paper-300, MFM,
+/// whole-span strip, against the direct linearised solver: at ϑ = 1.71 (c/L = 1.78 Hz)
+/// the hanger force DAF is 4.0 % off at 4.76 Hz, 0.05 % at 8 Hz; at ϑ = 2.66 (2.78 Hz),
+/// 1.0 % at 4.76 Hz, 0.02 % at 15 Hz.
+pub const CROSSING_MULTIPLE: f64 = 6.5;
 
 /// The largest cut-off accepted, Hz.
 pub const MAX_CUTOFF_HZ: f64 = 1e6;
@@ -71,11 +78,20 @@ pub const TRACK_PARTICIPATION: f64 = 1e-12;
 /// to this many steps at once, as dense matrix products, before recording them in order.
 pub const RECOVERY_BLOCK: usize = 32;
 
-/// The cut-off of a run: `run.modal_cutoff_hz`, or [`DEFAULT_CUTOFF_OVER_SIXTH`] f6.
-pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule) -> f64 {
-    settings
-        .modal_cutoff_hz
-        .unwrap_or(DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period)
+/// The cut-off of a run on a span of `span` m: `run.modal_cutoff_hz`, or the lowest of
+/// [`DEFAULT_CUTOFF_OVER_SIXTH`] f6 × 2^k (k = 0, 1, …) that reaches
+/// [`CROSSING_MULTIPLE`] c/L: a few levels, each reduced model built once per bridge.
+pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule, span: f64) -> f64 {
+    settings.modal_cutoff_hz.unwrap_or_else(|| {
+        let base = DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
+        let needed = CROSSING_MULTIPLE * settings.load.speed() / span;
+        let mut cutoff = base;
+        // A speed past any bridge's (the speed itself is checked later) stays at the base.
+        while cutoff < needed && cutoff < MAX_CUTOFF_HZ / 2.0 && needed.is_finite() {
+            cutoff *= 2.0;
+        }
+        cutoff
+    })
 }
 
 /// Checks a modal cut-off frequency.
@@ -477,6 +493,27 @@ impl ReducedModel {
             acceleration_rows,
             probe_rows: probes.displacement.len(),
         })
+    }
+
+    /// The moving mass's stability limit with the whole span loaded: the lowest speed c
+    /// at which the frozen tangent plus the centripetal stiffness of a strip of `lambda`
+    /// kg/m over the whole span, Ω² + λc² Φᵀ K_c Φ (K_c = ∫ Σ n_iᵀ n_i″ dX1, spec "Moving
+    /// system"), is no longer positive definite, m/s; None where no speed makes it so. On
+    /// the kept modes (a Rayleigh-Ritz estimate, from above): c = 1/√(λ ν) with ν the
+    /// largest eigenvalue of −Ω⁻¹ sym(Φᵀ K_c Φ) Ω⁻¹. For a simply supported beam the limit
+    /// is the speed c_E = √(P_E/λ) at which λc² reaches Euler's load P_E = π²EI/L².
+    pub fn stability_limit(&self, lambda: f64) -> Option<f64> {
+        let sums = &self.sums.matrices[2];
+        let (first, last) = (sums.first()?, sums.last()?);
+        let k = last - first;
+        let r = self.len();
+        let scale: Vec<f64> = self.omega2.iter().map(|w2| 1.0 / w2.sqrt()).collect();
+        let a = Mat::from_fn(r, r, |i, j| {
+            -0.5 * (k[(i, j)] + k[(j, i)]) * scale[i] * scale[j]
+        });
+        let nu = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;
+        let largest = nu.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (largest > 0.0 && lambda > 0.0).then(|| 1.0 / (lambda * largest).sqrt())
     }
 
     /// Number of modes kept.

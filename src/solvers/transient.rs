@@ -536,7 +536,11 @@ impl Transient {
         // Linearised without a moving mass, the effective matrix is the same every step:
         // factorised once per passage.
         let constant = self.record.settings.linearised && !self.growth.moving_mass;
-        let mut factorization = if constant { self.effective.clone() } else { None };
+        let mut factorization = if constant {
+            self.effective.clone()
+        } else {
+            None
+        };
         let mut last = f64::INFINITY;
         for iteration in 0..MAX_ITERATIONS {
             ga.newmark_update(dt, &self.u, &self.v, &self.a, &u1, &mut v1, &mut a1)
