@@ -15,7 +15,8 @@ use tiedarch::error::{Error, InputError};
 use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::loads::trains::Train;
-use tiedarch::scenario::{Method, Scenario, keys};
+use tiedarch::scenario::{Scenario, keys};
+use tiedarch::solvers::transient::Integration;
 
 /// Writes a line to stdout, ignoring a closed pipe (`tiedarch modal | head` must not panic).
 macro_rules! out {
@@ -124,13 +125,12 @@ enum Command {
         /// Strip length over span L_p/L (default: the scenario's load.lp_ratio).
         #[arg(long)]
         lp_ratio: Option<f64>,
-        /// Freeze the tangent at the prestressed state (one linear solve per step).
-        #[arg(long)]
-        linearised: bool,
-        /// Time integration: direct (the whole model) or modal (superposition of the
-        /// prestressed modes, linearised; default: the scenario's run.method).
-        #[arg(long, value_name = "modal|direct")]
-        method: Option<String>,
+        /// Time integration: reduced (the prestressed modes the track line reaches, with
+        /// the static correction; tangent frozen at the prestressed state), linearised (the
+        /// whole model, the same tangent) or nonlinear (the whole model, Newton on the full
+        /// tangent).
+        #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+        integration: Integration,
         /// Write the time histories to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         history: Option<std::path::PathBuf>,
@@ -166,12 +166,9 @@ enum Command {
         /// Override a key with one value or a comma list of values (repeatable).
         #[arg(long = "set", value_name = "KEY=V1,V2")]
         sets: Vec<String>,
-        /// Freeze the tangent at the prestressed state.
-        #[arg(long)]
-        linearised: bool,
-        /// Time integration: direct or modal (default: the scenario's run.method).
-        #[arg(long, value_name = "modal|direct")]
-        method: Option<String>,
+        /// Time integration: reduced, linearised or nonlinear (as for `run`).
+        #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+        integration: Integration,
         /// Write the rows to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<std::path::PathBuf>,
@@ -188,13 +185,12 @@ enum Command {
         /// Coarse grids and mesh (CI, under a minute).
         #[arg(long)]
         quick: bool,
-        /// Solver of the parameter studies (Figs. 10-14): direct-linearised, direct-full or
-        /// modal.
-        #[arg(long, default_value = "modal")]
-        solver: String,
-        /// Solver of Figs. 5-9: direct-linearised, direct-full or modal.
-        #[arg(long, default_value = "direct-linearised")]
-        solver_fig5: String,
+        /// Integration of the parameter studies (Figs. 10-14).
+        #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+        solver: Integration,
+        /// Integration of Figs. 5-9.
+        #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+        solver_fig5: Integration,
         /// Run nothing: draw from the cache only.
         #[arg(long)]
         cache_only: bool,
@@ -218,10 +214,9 @@ enum Command {
         /// Moving-load model: mfm (the code's forces), sa, nsa or nsa-c.
         #[arg(long, default_value = "mfm")]
         model: String,
-        /// direct (the whole model every step) or modal (superposition below
-        /// run.modal_cutoff_hz, with the static correction).
-        #[arg(long, default_value = "modal")]
-        method: String,
+        /// Time integration of the (linearised) passages: reduced or linearised.
+        #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+        integration: Integration,
         /// Write every point to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<std::path::PathBuf>,
@@ -444,21 +439,19 @@ fn run(command: Command) -> Result<(), Error> {
             speed,
             model,
             lp_ratio,
-            linearised,
-            method,
+            integration,
             history,
             axles,
             distributions,
         } => {
             let model = parse_model(&model)?;
-            let method = method.as_deref().map(Method::parse).transpose()?;
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
             let case = Case {
                 model,
                 speed: speed.speed(),
                 lp_ratio,
-                linearised,
-                method,
+                linearised: integration.linearised(),
+                method: Some(integration.method()),
             };
             let layout = match &axles {
                 Some(path) => {
@@ -498,12 +491,10 @@ fn run(command: Command) -> Result<(), Error> {
             kmh,
             lp_ratio,
             sets,
-            linearised,
-            method,
+            integration,
             csv,
             json,
         } => {
-            let method = method.as_deref().map(Method::parse).transpose()?;
             let models = models
                 .split(',')
                 .map(parse_model)
@@ -537,7 +528,7 @@ fn run(command: Command) -> Result<(), Error> {
                     .collect(),
                 None => vec![None],
             };
-            let rows = sweep_rows(&scenario, &sets, &models, &speeds, &lps, linearised, method)?;
+            let rows = sweep_rows(&scenario, &sets, &models, &speeds, &lps, integration)?;
             if let Some(path) = csv {
                 let mut text = String::from(sweep::CSV_HEADER);
                 text.push('\n');
@@ -562,19 +553,8 @@ fn run(command: Command) -> Result<(), Error> {
             solver_fig5,
             cache_only,
         } => {
-            use tiedarch::paper::{self, Solver};
-            let parse = |flag: &str, text: &str| {
-                Solver::parse(text).ok_or_else(|| {
-                    InputError::invalid(
-                        flag,
-                        format!("`{text}`"),
-                        "direct-linearised, direct-full or modal",
-                    )
-                })
-            };
-            let solver = parse("--solver", &solver)?;
-            let solver_fig5 = parse("--solver-fig5", &solver_fig5)?;
             use std::io::IsTerminal;
+            use tiedarch::paper;
             let start = std::time::Instant::now();
             let report = paper::reproduce(&paper::Options {
                 out,
@@ -596,12 +576,20 @@ fn run(command: Command) -> Result<(), Error> {
             kmh,
             line_speed,
             model,
-            method,
+            integration,
             csv,
             svg,
         } => {
             let model = parse_model(&model)?;
-            let method = Method::parse(&method)?;
+            if !integration.linearised() {
+                return Err(InputError::invalid(
+                    "--integration",
+                    integration.name(),
+                    "reduced or linearised (the envelope's passages are linearised)",
+                )
+                .into());
+            }
+            let method = integration.method();
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
             let gravity = variant.bridge.scenario.steel.gravity;
             let trains = parse_trains(&trains, variant.bridge.model.span, gravity)?;
@@ -752,9 +740,9 @@ fn sweep_rows(
     models: &[MassModel],
     speeds: &[Speed],
     lps: &[Option<f64>],
-    linearised: bool,
-    method: Option<Method>,
+    integration: Integration,
 ) -> Result<Vec<Row>, Error> {
+    let (linearised, method) = (integration.linearised(), Some(integration.method()));
     use rayon::prelude::*;
     use std::io::IsTerminal;
     use std::sync::Arc;

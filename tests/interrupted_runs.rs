@@ -83,8 +83,8 @@ fn long_sweep(csv: &Path) -> Child {
         "mfm",
         "--theta",
         "0.05:1.0:0.001",
-        "--method",
-        "modal",
+        "--integration",
+        "reduced",
         "--csv",
         csv.to_str().unwrap(),
     ])
@@ -103,8 +103,8 @@ fn a_sweep_stopped_part_way_leaves_its_csv_whole() {
         "mfm",
         "--theta",
         "0.3:0.5:0.1",
-        "--method",
-        "modal",
+        "--integration",
+        "reduced",
         "--csv",
         csv.to_str().unwrap(),
     ])

@@ -160,8 +160,6 @@ fn bad_cutoffs_and_the_full_tangent_are_refused() {
     // Below the first mode nothing is left to superpose.
     let e = ReducedModel::new(&v.bridge, 0.1 * v.facts.first_vertical_hz).unwrap_err();
     assert!(e.to_string().contains("above the first mode"), "{e}");
-    let e = Method::parse("exact").unwrap_err();
-    assert!(e.to_string().contains("one of direct, modal"), "{e}");
     // Modal superposition of the full tangent is refused, naming the method.
     let mut settings =
         TransientSettings::strip(&v.bridge, MassModel::Mfm.terms(), 10.0, 1.0, false);

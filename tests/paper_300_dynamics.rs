@@ -164,41 +164,82 @@ fn differences(direct: &Dafs, modal: &Dafs) -> [f64; 6] {
     std::array::from_fn(|i| b[i] / a[i] - 1.0)
 }
 
+/// Every DAF of a row, named.
+fn every_daf(d: &Dafs) -> Vec<(&'static str, Option<f64>)> {
+    vec![
+        ("u3 0.50", d.girder_u3_050),
+        ("u3 0.75", d.girder_u3_075),
+        ("crown", d.arch_u3_crown),
+        ("girder M2", d.girder_m2_max),
+        ("girder N", d.girder_n_max),
+        ("arch M2", d.arch_m2_max),
+        ("arch N", d.arch_n_max),
+        ("hanger N", d.hanger_n_max),
+        ("hanger dN", d.hanger_dn_max),
+    ]
+}
+
 #[test]
 #[ignore = "slow study: run in release with --ignored"]
-fn modal_superposition_agrees_with_the_direct_solver() {
-    // MFM, SA and NSA-C at ϑ = 0.38 and 0.57 on the default basis (the modes below 6 f6,
-    // with the static correction): the four main DAFs within 0.5 % of the direct
-    // linearised solver's.
+fn the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds() {
+    // Fig. 5's whole-span strip, ϑ = 0.38 … 2.66 every 0.19, the reduced model at its
+    // default cut-off against the direct linearised solver: every recorded DAF (displacements,
+    // girder and rib M2 and N, hanger forces) within 0.5 % for MFM at every speed and for
+    // SA, NSA and NSA-C wherever the loaded bridge is stable, except SA at ϑ ≥ 2.47 (over
+    // 770 m/s, printed: the cut-off's levels stop short of what it excites there). Past the
+    // moving mass's stability limit (ϑ = 0.546 here) NSA and NSA-C report the limit and no
+    // DAF, with either solver.
+    use rayon::prelude::*;
     let v = Variant::new("paper-300", &[]).unwrap();
-    for theta in [0.38, 0.57] {
-        for model in [MassModel::Mfm, MassModel::Sa, MassModel::NsaC] {
-            let direct = linear_passage(&v, model, theta, Method::Direct, None);
-            let modal = linear_passage(&v, model, theta, Method::Modal, None);
-            let d = differences(&direct.dafs.unwrap(), modal.dafs.as_ref().unwrap());
-            println!(
-                "{} ϑ {theta} ({} modes; direct {:.2} s, modal {:.2} s): {}",
-                model.name(),
-                modal.modes.unwrap(),
-                direct.wall_s,
-                modal.wall_s,
-                COMPARED
-                    .iter()
-                    .zip(d)
-                    .map(|(n, x)| format!("{n} {:+.3} %", 100.0 * x))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+    let thetas = tiedarch::analyses::sweep::grid(0.38, 2.66, 0.19);
+    let cases: Vec<(MassModel, f64)> = MassModel::ALL
+        .into_iter()
+        .flat_map(|m| thetas.iter().map(move |&t| (m, t)))
+        .collect();
+    let rows: Vec<_> = cases
+        .par_iter()
+        .map(|&(model, theta)| {
+            let row = |method| {
+                let case = Case {
+                    model,
+                    speed: Speed::Theta(theta),
+                    lp_ratio: Some(1.0),
+                    linearised: true,
+                    method: Some(method),
+                };
+                run_case(&v, &case, &|| false).unwrap().0
+            };
+            (model, theta, row(Method::Direct), row(Method::Modal))
+        })
+        .collect();
+    let mut failures = Vec::new();
+    for (model, theta, direct, reduced) in &rows {
+        let label = format!("{} ϑ {theta:.2} ({:?} modes)", model.name(), reduced.modes);
+        if direct.status == "unstable" || reduced.status == "unstable" {
+            assert_eq!(direct.status, reduced.status, "{label}");
+            assert!(reduced.daf.girder_u3_050.is_none(), "{label}");
+            let limit = reduced.stability_limit_theta.unwrap();
+            assert!(*theta > limit, "{label}: past {limit}");
+            println!("{label}: unstable (limit ϑ = {limit:.3})");
+            continue;
+        }
+        assert_eq!(direct.status, "ok", "{label}: {:?}", direct.message);
+        assert_eq!(reduced.status, "ok", "{label}: {:?}", reduced.message);
+        let worst = every_daf(&direct.daf)
+            .into_iter()
+            .zip(every_daf(&reduced.daf))
+            .map(|((name, a), (_, b))| (name, b.unwrap() / a.unwrap() - 1.0))
+            .fold(
+                ("", 0.0_f64),
+                |w, (n, x)| if x.abs() > w.1.abs() { (n, x) } else { w },
             );
-            for (name, x) in COMPARED.iter().zip(d).take(4) {
-                assert!(
-                    x.abs() < 5e-3,
-                    "{} ϑ = {theta} {name}: {:+.3} %",
-                    model.name(),
-                    100.0 * x
-                );
-            }
+        println!("{label}: largest {} {:+.3} %", worst.0, 100.0 * worst.1);
+        let excepted = *model == MassModel::Sa && *theta > 2.4;
+        if worst.1.abs() >= 5e-3 && !excepted {
+            failures.push(format!("{label}: {} {:+.3} %", worst.0, 100.0 * worst.1));
         }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 #[test]

@@ -199,7 +199,7 @@ pub fn run_case_with(
     if let Some(method) = case.method {
         settings.method = method;
     }
-    // Modal superposition is of the linearised models: it implies --linearised.
+    // The reduced model is of the linearised models: it implies a frozen tangent.
     let linearised = case.linearised || settings.method == Method::Modal;
     settings.linearised = linearised;
     let mut lp_ratio = lp_ratio;

@@ -3,7 +3,7 @@
 //! εF, m) is the shade and the marker; a diverged passage is a cross on the panel's floor.
 
 use super::plot::{Figure, Mark, Panel, Series, model_colour, model_label, shade};
-use super::{Job, Options, Outcome, Results, Solver};
+use super::{Integration, Job, Options, Outcome, Results};
 use crate::analyses::spectrum;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
@@ -27,10 +27,10 @@ pub const FIG6_MODELS: [MassModel; 3] = [MassModel::Mfm, MassModel::Nsa, MassMod
 pub struct Plan {
     /// Coarse version.
     pub quick: bool,
-    /// Solver of the parameter studies.
-    pub solver: Solver,
-    /// Solver of Figs. 5-9.
-    pub solver_fig5: Solver,
+    /// Integration of the parameter studies.
+    pub solver: Integration,
+    /// Integration of Figs. 5-9.
+    pub solver_fig5: Integration,
     /// ϑ grid (the paper's 0.38:2.66:0.19).
     pub thetas: Vec<f64>,
     /// ϑ grid of the parameter studies (Figs. 11-14): every other speed of `thetas`.

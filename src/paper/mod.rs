@@ -19,58 +19,16 @@ use crate::analyses::sweep::{self, Case, Speed, Variant};
 use crate::atomic_file::write_atomically;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
-use crate::scenario::{Method, Scenario};
+use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// Bump when a change of the code changes results (part of every cache key, with the
 /// crate version).
-pub const CACHE_SCHEMA: u32 = 2;
+pub const CACHE_SCHEMA: u32 = 3;
 
-/// How a passage is integrated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Solver {
-    /// Direct sparse solve, tangent frozen at the prestressed state (one linear solve per
-    /// step).
-    #[serde(rename = "direct-linearised")]
-    DirectLinearised,
-    /// Direct sparse solve, Newton on the full nonlinear tangent in every step.
-    #[serde(rename = "direct-full")]
-    DirectFull,
-    /// Modal superposition of the prestressed modes (linearised models).
-    #[serde(rename = "modal")]
-    Modal,
-}
-
-impl Solver {
-    /// The name used on the command line, in cache keys and in the report.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::DirectLinearised => "direct-linearised",
-            Self::DirectFull => "direct-full",
-            Self::Modal => "modal",
-        }
-    }
-
-    /// Parses [`Solver::name`].
-    pub fn parse(text: &str) -> Option<Self> {
-        [Self::DirectLinearised, Self::DirectFull, Self::Modal]
-            .into_iter()
-            .find(|s| s.name() == text)
-    }
-
-    fn linearised(self) -> bool {
-        matches!(self, Self::DirectLinearised | Self::Modal)
-    }
-
-    fn method(self) -> Method {
-        match self {
-            Self::Modal => Method::Modal,
-            _ => Method::Direct,
-        }
-    }
-}
+pub use crate::solvers::transient::Integration;
 
 /// What `tiedarch paper` was asked to do.
 #[derive(Debug, Clone)]
@@ -79,10 +37,10 @@ pub struct Options {
     pub out: PathBuf,
     /// Coarse grids and mesh (CI).
     pub quick: bool,
-    /// Solver of every passage.
-    pub solver: Solver,
-    /// Solver of the Fig. 5 and Fig. 6 passages (where the paper's nonlinearity matters).
-    pub solver_fig5: Solver,
+    /// Integration of every passage.
+    pub solver: Integration,
+    /// Integration of the Fig. 5 and Fig. 6 passages (where the paper's nonlinearity matters).
+    pub solver_fig5: Integration,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
     /// Run nothing: draw from the cache only (missing passages are left out and counted).
@@ -100,8 +58,8 @@ pub struct Job {
     pub theta: f64,
     /// L_p / L.
     pub lp_ratio: f64,
-    /// Solver.
-    pub solver: Solver,
+    /// Integration.
+    pub solver: Integration,
     /// Keep the time histories (Fig. 6).
     pub history: bool,
 }
@@ -113,7 +71,7 @@ impl Job {
         model: MassModel,
         theta: f64,
         lp_ratio: f64,
-        solver: Solver,
+        solver: Integration,
     ) -> Self {
         let mut sets = sets.to_vec();
         sets.sort();
@@ -185,7 +143,7 @@ pub struct Outcome {
     pub speed_mps: f64,
     /// L_p / L.
     pub lp_ratio: f64,
-    /// Solver name.
+    /// Integration name.
     pub solver: String,
     /// First vertical frequency of the variant, Hz.
     pub f1_hz: f64,
@@ -412,7 +370,7 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
     };
     // Longest first: the full-tangent and slow passages do not end up alone at the end.
     todo.sort_by(|a, b| {
-        let w = |j: &Job| (j.solver == Solver::DirectFull, -(j.theta * 1e3) as i64);
+        let w = |j: &Job| (j.solver == Integration::Nonlinear, -(j.theta * 1e3) as i64);
         w(&b.0).cmp(&w(&a.0))
     });
     let done: Vec<Result<Outcome, Error>> = todo
@@ -487,7 +445,7 @@ mod tests {
 
     #[test]
     fn cache_keys_separate_every_input() {
-        let base = Job::new(&[], MassModel::Mfm, 0.38, 1.0, Solver::DirectLinearised);
+        let base = Job::new(&[], MassModel::Mfm, 0.38, 1.0, Integration::Linearised);
         let key = |j: &Job| j.key("paper-300").unwrap();
         let k0 = key(&base);
         // Overrides in any order are the same variant; a default given explicitly too.
@@ -496,14 +454,14 @@ mod tests {
             MassModel::Mfm,
             0.38,
             1.0,
-            Solver::DirectLinearised,
+            Integration::Linearised,
         );
         let b = Job::new(
             &["bridge.eps_a=1.5".into(), "bridge.eps_f=0.15".into()],
             MassModel::Mfm,
             0.38,
             1.0,
-            Solver::DirectLinearised,
+            Integration::Linearised,
         );
         assert_eq!(key(&a), key(&b));
         let explicit = Job::new(
@@ -511,15 +469,15 @@ mod tests {
             MassModel::Mfm,
             0.38,
             1.0,
-            Solver::DirectLinearised,
+            Integration::Linearised,
         );
         assert_eq!(key(&explicit), k0);
         for other in [
             a,
-            Job::new(&[], MassModel::Sa, 0.38, 1.0, Solver::DirectLinearised),
-            Job::new(&[], MassModel::Mfm, 0.57, 1.0, Solver::DirectLinearised),
-            Job::new(&[], MassModel::Mfm, 0.38, 0.5, Solver::DirectLinearised),
-            Job::new(&[], MassModel::Mfm, 0.38, 1.0, Solver::DirectFull),
+            Job::new(&[], MassModel::Sa, 0.38, 1.0, Integration::Linearised),
+            Job::new(&[], MassModel::Mfm, 0.57, 1.0, Integration::Linearised),
+            Job::new(&[], MassModel::Mfm, 0.38, 0.5, Integration::Linearised),
+            Job::new(&[], MassModel::Mfm, 0.38, 1.0, Integration::Nonlinear),
         ] {
             assert_ne!(key(&other), k0);
             assert_ne!(hash(&key(&other)), hash(&k0));
@@ -584,7 +542,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let file = dir.join("entry.json");
         assert_eq!(read_cache_entry(&file, "k").map(|o| o.is_none()), Ok(true));
-        let job = Job::new(&[], MassModel::Mfm, 0.38, 1.0, Solver::Modal);
+        let job = Job::new(&[], MassModel::Mfm, 0.38, 1.0, Integration::Reduced);
         let e = InputError::invalid("x", 1, "y").into();
         let text = serde_json::to_string(&failed(&job, "k".into(), &e)).unwrap();
         std::fs::write(&file, &text).unwrap();

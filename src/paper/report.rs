@@ -148,14 +148,15 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     );
     let _ = writeln!(
         w,
-        "Solvers: Figs. 5-9 `{}`, Figs. 10-14 `{}` (`direct-linearised`: the whole model by sparse \
-         LU with the tangent frozen at the prestressed state; `direct-full`: Newton on the full \
-         tangent in every step; `modal`: superposition of the prestressed modes below 6 f6 with the \
-         static correction, linearised, the default of the parameter studies so that the whole \
-         reproduction runs in minutes; its agreement with `direct-linearised` on every passage of \
-         Figs. 10-14 is measured in the README's \"Reproducing the paper\": within 1.4 % below \
-         ϑ = 0.7, and far apart only where NSA and NSA-C are past the moving mass's stability \
-         limit). The speed is the paper's ϑ of eq. 13 read literally, c = {:.1} ϑ m/s; every \
+        "Integration: Figs. 5-9 `{}`, Figs. 10-14 `{}` (`reduced`: the prestressed modes the \
+         track line reaches below the default cut-off (6 f6 × 2^k, at least 6.5 c/L; one level up \
+         for NSA's point terms) with the static correction, tangent frozen at the prestressed \
+         state; `linearised`: the whole model by sparse LU with the same tangent; `nonlinear`: \
+         Newton on the full tangent in every step; the reduced model's agreement with \
+         `linearised` at the Fig. 5 speeds is the test \
+         `the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds`: every DAF within \
+         0.5 % for MFM, and for SA, NSA and NSA-C below the moving mass's stability \
+         limit, SA above 770 m/s excepted). The speed is the paper's ϑ of eq. 13 read literally, c = {:.1} ϑ m/s; every \
          plot also marks α = c/(2 f1 L) = {:.3} ϑ along its top edge. Nothing is rescaled.\n",
         plan.solver_fig5.name(),
         plan.solver.name(),

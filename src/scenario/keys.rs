@@ -418,14 +418,14 @@ pub const KEYS: &[KeySpec] = &[
         key: "run.method",
         kind: KeyKind::Choice(&["direct", "modal"]),
         unit: "-",
-        meaning: "time integration of a passage: the whole finite-element model, or modal superposition of the prestressed modes (linearised models only)",
-        default: "\"direct\"",
+        meaning: "time integration of a linearised passage: the reduced model (the prestressed modes the track line reaches, with the static correction), or the whole finite-element model; a passage with the full tangent is always direct",
+        default: "\"modal\"",
     },
     KeySpec {
         key: "run.modal_cutoff_hz",
         kind: positive(1e6),
         unit: "Hz",
-        meaning: "modal superposition keeps every prestressed mode below this frequency, the rest enter through the static correction (default: 6 f6, f6 the sixth mode's frequency, the one that sets the time step)",
+        meaning: "the reduced model keeps every prestressed mode below this frequency that the track line reaches, the rest enter through the static correction (default: the lowest 6 f6 × 2^k, f6 the sixth mode's frequency (the one that sets the time step), at least 6.5 c/L, one level up for NSA's point terms)",
         default: "rule",
     },
     // Mesh density.

@@ -285,20 +285,22 @@ impl Default for Run {
             rho_inf: 1.0 / 3.0,
             dt: None,
             free_vibration_s: None,
-            method: Method::Direct,
+            method: Method::Modal,
             modal_cutoff_hz: None,
         }
     }
 }
 
-/// How a passage integrates the equations of motion.
+/// How a linearised passage integrates the equations of motion (a passage with the full
+/// tangent is always direct).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Method {
     /// Generalized-α on the whole finite-element model (Newton, sparse LU every step).
-    #[default]
     #[serde(rename = "direct")]
     Direct,
-    /// Modal superposition of the prestressed modes (linearised models only).
+    /// The reduced model ([`crate::solvers::reduced`]): the prestressed modes the track
+    /// line reaches, with the static correction.
+    #[default]
     #[serde(rename = "modal")]
     Modal,
 }
@@ -309,19 +311,6 @@ impl Method {
         match self {
             Self::Direct => "direct",
             Self::Modal => "modal",
-        }
-    }
-
-    /// The method of a name (`direct` or `modal`).
-    pub fn parse(name: &str) -> Result<Self, InputError> {
-        match name {
-            "direct" => Ok(Self::Direct),
-            "modal" => Ok(Self::Modal),
-            _ => Err(InputError::invalid(
-                "--method",
-                name,
-                "one of direct, modal",
-            )),
         }
     }
 }

@@ -81,9 +81,17 @@ pub const RECOVERY_BLOCK: usize = 32;
 /// The cut-off of a run on a span of `span` m: `run.modal_cutoff_hz`, or the lowest of
 /// [`DEFAULT_CUTOFF_OVER_SIXTH`] f6 × 2^k (k = 0, 1, …) that reaches
 /// [`CROSSING_MULTIPLE`] c/L: a few levels, each reduced model built once per bridge.
+/// The convective ∂λ/∂t point terms at the strip's ends (NSA) start one level up: at the
+/// base level NSA's hanger force DAF on paper-300 at ϑ = 0.38 is 0.54 % off the direct
+/// solver's, 0.02 % at the next (NSA-C, without them, 0.10 % at the base level).
 pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule, span: f64) -> f64 {
     settings.modal_cutoff_hz.unwrap_or_else(|| {
-        let base = DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
+        let point_terms = if settings.load.terms().convective_flux {
+            2.0
+        } else {
+            1.0
+        };
+        let base = point_terms * DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
         let needed = CROSSING_MULTIPLE * settings.load.speed() / span;
         let mut cutoff = base;
         // A speed past any bridge's (the speed itself is checked later) stays at the base.
@@ -1105,7 +1113,7 @@ impl ReducedTransient {
             return Err(InputError::invalid(
                 "run.method",
                 "modal",
-                "direct for the full tangent; the reduced model is for the linearised models (--linearised)",
+                "direct for the full tangent (integration nonlinear); the reduced model is of the linearised models",
             )
             .into());
         }

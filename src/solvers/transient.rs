@@ -29,6 +29,7 @@ use crate::loads::axle_train::AxleTrain;
 use crate::loads::moving_strip::{ElementLoad, MovingStrip, Terms};
 use crate::loads::trains::Train;
 pub use crate::scenario::Method;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// Newton tolerance on the out-of-balance force, relative to the strip's whole weight.
@@ -111,8 +112,57 @@ impl TransientSettings {
             free_vibration_s: run.free_vibration_s,
             rho_inf: run.rho_inf,
             linearised,
-            method: run.method,
+            // The reduced model is of the linearised models: the full tangent is direct.
+            method: if linearised {
+                run.method
+            } else {
+                Method::Direct
+            },
             modal_cutoff_hz: run.modal_cutoff_hz,
+        }
+    }
+}
+
+/// How a passage is integrated: one choice, so that no invalid combination of tangent and
+/// solver can be asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+pub enum Integration {
+    /// The reduced model ([`super::reduced`]): the prestressed modes the track line
+    /// reaches with the static correction, tangent frozen at the prestressed state.
+    #[serde(rename = "reduced")]
+    Reduced,
+    /// The whole model by sparse LU, tangent frozen at the prestressed state (one linear
+    /// solve per step).
+    #[serde(rename = "linearised")]
+    Linearised,
+    /// The whole model, Newton on the full nonlinear tangent in every step.
+    #[serde(rename = "nonlinear")]
+    Nonlinear,
+}
+
+impl Integration {
+    /// Every choice.
+    pub const ALL: [Integration; 3] = [Self::Reduced, Self::Linearised, Self::Nonlinear];
+
+    /// The name used on the command line, in cache keys and in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Reduced => "reduced",
+            Self::Linearised => "linearised",
+            Self::Nonlinear => "nonlinear",
+        }
+    }
+
+    /// Whether the tangent is frozen at the prestressed state.
+    pub fn linearised(self) -> bool {
+        !matches!(self, Self::Nonlinear)
+    }
+
+    /// The method that integrates it.
+    pub fn method(self) -> Method {
+        match self {
+            Self::Reduced => Method::Modal,
+            _ => Method::Direct,
         }
     }
 }
