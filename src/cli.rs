@@ -15,6 +15,7 @@ use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::loads::trains::Train;
 use tiedarch::scenario::{Method, Scenario, keys};
+use tiedarch::shard::{self, Shard, ShardFile};
 
 /// Writes a line to stdout, ignoring a closed pipe (`tiedarch modal | head` must not panic).
 macro_rules! out {
@@ -86,6 +87,21 @@ impl SpeedArgs {
     }
 }
 
+/// How a sweep, envelope or paper run takes part in a study split over machines.
+#[derive(Args, Clone)]
+struct ShardArgs {
+    /// Run one shard of the case list, I of N (1 ≤ I ≤ N): whole bridge variants (for
+    /// envelope: whole trains) to each shard, its rows into a shard file for `tiedarch
+    /// merge`. `env`, or no flag, takes it from a Slurm job array (SLURM_ARRAY_TASK_ID,
+    /// SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_MIN) or a Kubernetes Indexed Job
+    /// (JOB_COMPLETION_INDEX with the count in TIEDARCH_SHARDS) where one is set.
+    #[arg(long, value_name = "I/N|env")]
+    shard: Option<String>,
+    /// Folder of the shard files (default: shards; for paper: OUT/shards).
+    #[arg(long, value_name = "DIR")]
+    shard_dir: Option<std::path::PathBuf>,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Prestressed modal analysis: the lowest modes about the dead-load state.
@@ -144,39 +160,24 @@ enum Command {
     /// Many passages in parallel: every combination of models, speeds, strip lengths and
     /// `--set key=v1,v2` values; one row per case.
     Sweep {
-        /// Built-in scenario name or TOML path.
-        #[arg(long, default_value = "paper-300")]
-        scenario: String,
-        /// Models, comma-separated.
-        #[arg(long, default_value = "mfm,sa,nsa")]
-        models: String,
-        /// ϑ range A:B:STEP (inclusive) or a comma list.
-        #[arg(long)]
-        theta: Option<String>,
-        /// Speed range in m/s, A:B:STEP or a list.
-        #[arg(long)]
-        speed: Option<String>,
-        /// Speed range in km/h, A:B:STEP or a list.
-        #[arg(long)]
-        kmh: Option<String>,
-        /// Strip lengths L_p/L, a comma list.
-        #[arg(long)]
-        lp_ratio: Option<String>,
-        /// Override a key with one value or a comma list of values (repeatable).
-        #[arg(long = "set", value_name = "KEY=V1,V2")]
-        sets: Vec<String>,
-        /// Freeze the tangent at the prestressed state.
-        #[arg(long)]
-        linearised: bool,
-        /// Time integration: direct or modal (default: the scenario's run.method).
-        #[arg(long, value_name = "modal|direct")]
-        method: Option<String>,
+        #[command(flatten)]
+        cases: SweepFlags,
         /// Write the rows to this CSV file.
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<std::path::PathBuf>,
         /// Print the rows as a JSON array.
         #[arg(long)]
         json: bool,
+        /// A study file (TOML: scenario, models, speeds, strip lengths and the `[set]` axes)
+        /// in place of the case flags.
+        #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["scenario", "models", "theta", "speed", "kmh", "lp_ratio", "sets", "linearised", "method"])]
+        study: Option<std::path::PathBuf>,
+        /// Write 0 for every passage's wall time (wall_s), the one output that differs
+        /// between two runs of the same cases, so outputs compare byte for byte.
+        #[arg(long)]
+        no_wall_time: bool,
+        #[command(flatten)]
+        shard: ShardArgs,
     },
     /// Reproduce the paper: every study on paper-300, its figures (PNG, SVG, CSV) and
     /// REPORT.md beside the paper's printed numbers; results cached in OUT/cache.
@@ -197,6 +198,8 @@ enum Command {
         /// Run nothing: draw from the cache only.
         #[arg(long)]
         cache_only: bool,
+        #[command(flatten)]
+        shard: ShardArgs,
     },
     /// Trains over a speed range (EN 1991-2, 6.4.6): every train at every speed in
     /// parallel, the envelope, the deck-acceleration check and the code's Φ beside the DAFs.
@@ -227,6 +230,19 @@ enum Command {
         /// Draw the envelope (accelerations, girder DAF, Φ2, resonance speeds) to this SVG.
         #[arg(long, value_name = "FILE.svg")]
         svg: Option<std::path::PathBuf>,
+        /// Write 0 for every passage's wall time (wall_s), so outputs compare byte for byte.
+        #[arg(long)]
+        no_wall_time: bool,
+        #[command(flatten)]
+        shard: ShardArgs,
+    },
+    /// Merge the shard files of a sharded sweep, envelope or paper run into the outputs its
+    /// command line names, exactly as the unsharded run writes them; refuses a set with a
+    /// shard missing or twice, or made from another case list or program version.
+    Merge {
+        /// Shard files, or folders of them.
+        #[arg(required = true, value_name = "SHARD.json|DIR")]
+        files: Vec<std::path::PathBuf>,
     },
     /// The scenario keys with their units, meanings, ranges and defaults.
     Keys {
@@ -346,7 +362,9 @@ fn print_json(value: &impl Serialize) {
     }
 }
 
-fn run(command: Command) -> Result<(), Error> {
+/// Runs a command; `merged` is a checked set of shard files whose rows a sweep, envelope or
+/// paper command takes instead of computing them (`tiedarch merge`).
+fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
     match command {
         #[cfg(feature = "gui")]
         Command::Gui { .. } | Command::Snapshot(_) => {}
@@ -485,18 +503,27 @@ fn run(command: Command) -> Result<(), Error> {
             }
         }
         Command::Sweep {
-            scenario,
-            models,
-            theta,
-            speed,
-            kmh,
-            lp_ratio,
-            sets,
-            linearised,
-            method,
+            cases,
             csv,
             json,
+            study,
+            no_wall_time,
+            shard,
         } => {
+            let SweepFlags {
+                scenario,
+                models,
+                theta,
+                speed,
+                kmh,
+                lp_ratio,
+                sets,
+                linearised,
+                method,
+            } = match study {
+                Some(path) => SweepFlags::of_study(&path)?,
+                None => cases,
+            };
             let method = method.as_deref().map(Method::parse).transpose()?;
             let models = models
                 .split(',')
@@ -531,7 +558,27 @@ fn run(command: Command) -> Result<(), Error> {
                     .collect(),
                 None => vec![None],
             };
-            let rows = sweep_rows(&scenario, &sets, &models, &speeds, &lps, linearised, method)?;
+            let (combos, cases) = sweep_cases(&sets, &models, &speeds, &lps, linearised, method)?;
+            let hash = sweep_hash(&scenario, &combos, &cases, no_wall_time)?;
+            let rows = match part(&shard, merged.take(), "shards".into())? {
+                Part::Whole => {
+                    let all: Vec<usize> = (0..cases.len()).collect();
+                    sweep_rows(&scenario, &combos, &cases, &all, no_wall_time)?
+                }
+                Part::Merge(set) => ShardFile::rows_of::<Row>(&set, &hash)?,
+                Part::Shard(s, dir) => {
+                    // A case's group is its variant: its dead state and modes on one shard.
+                    let groups: Vec<usize> = cases.iter().map(|(v, _)| *v).collect();
+                    let mine = s.cases(&groups);
+                    let rows = sweep_rows(&scenario, &combos, &cases, &mine, no_wall_time)?;
+                    let mut variants: Vec<usize> = mine.iter().map(|&c| groups[c]).collect();
+                    variants.dedup();
+                    let what = format!("{} of {} bridge variants", variants.len(), combos.len());
+                    let total = cases.len();
+                    let file = ShardFile::new("sweep", &hash, s, total, mine, &rows)?;
+                    return write_shard(file, &dir, &what);
+                }
+            };
             if let Some(path) = csv {
                 let mut text = String::from(sweep::CSV_HEADER);
                 text.push('\n');
@@ -555,6 +602,7 @@ fn run(command: Command) -> Result<(), Error> {
             solver,
             solver_fig5,
             cache_only,
+            shard,
         } => {
             use tiedarch::paper::{self, Solver};
             let parse = |flag: &str, text: &str| {
@@ -570,14 +618,39 @@ fn run(command: Command) -> Result<(), Error> {
             let solver_fig5 = parse("--solver-fig5", &solver_fig5)?;
             use std::io::IsTerminal;
             let start = std::time::Instant::now();
-            let report = paper::reproduce(&paper::Options {
+            let mut options = paper::Options {
                 out,
                 quick,
                 solver,
                 solver_fig5,
                 progress: std::io::stderr().is_terminal(),
                 cache_only,
-            })?;
+            };
+            match part(&shard, merged.take(), options.out.join("shards"))? {
+                Part::Whole => {}
+                Part::Shard(s, dir) => {
+                    let (list, mine, computed) = paper::run_shard(&options, s)?;
+                    let files: Vec<&String> = mine.iter().map(|&i| &list.files[i]).collect();
+                    let cache = options.out.join("cache");
+                    let what = format!("{computed} computed now into {}", cache.display());
+                    let total = list.files.len();
+                    let file = ShardFile::new("paper", &list.cases, s, total, mine, &files)?;
+                    return write_shard(file, &dir, &what);
+                }
+                Part::Merge(set) => {
+                    let list = paper::cases(&options)?;
+                    ShardFile::rows_of::<String>(&set, &list.cases)?;
+                    if list.missing > 0 {
+                        return Err(InputError::ShardSet {
+                            files: options.out.join("cache").display().to_string(),
+                            problem: format!("{} of the {} passages of the shards are not in it (written to another --out?)", list.missing, list.files.len()),
+                        }
+                        .into());
+                    }
+                    options.cache_only = true;
+                }
+            }
+            let report = paper::reproduce(&options)?;
             out!(
                 "wrote {} ({:.1} s)",
                 report.display(),
@@ -593,6 +666,8 @@ fn run(command: Command) -> Result<(), Error> {
             method,
             csv,
             svg,
+            no_wall_time,
+            shard,
         } => {
             let model = parse_model(&model)?;
             let method = Method::parse(&method)?;
@@ -646,7 +721,30 @@ fn run(command: Command) -> Result<(), Error> {
                 model,
                 method,
             };
-            let result = run_envelope(&variant, &spec)?;
+            let hash = envelope_hash(&variant, &spec, no_wall_time);
+            // A case is a train at a speed, trains outer: a train's static reference passage
+            // is computed on one shard only.
+            let groups: Vec<usize> = (0..spec.trains.len())
+                .flat_map(|t| std::iter::repeat_n(t, spec.speeds_mps.len()))
+                .collect();
+            let points = match part(&shard, merged.take(), "shards".into())? {
+                Part::Whole => {
+                    let all: Vec<usize> = (0..spec.trains.len()).collect();
+                    run_envelope(&variant, &spec, &all, no_wall_time)?
+                }
+                Part::Merge(set) => ShardFile::rows_of::<envelope::Point>(&set, &hash)?,
+                Part::Shard(s, dir) => {
+                    let mine = s.cases(&groups);
+                    let mut trains: Vec<usize> = mine.iter().map(|&c| groups[c]).collect();
+                    trains.dedup();
+                    let points = run_envelope(&variant, &spec, &trains, no_wall_time)?;
+                    let what = format!("{} of {} trains", trains.len(), spec.trains.len());
+                    let total = groups.len();
+                    let file = ShardFile::new("envelope", &hash, s, total, mine, &points)?;
+                    return write_shard(file, &dir, &what);
+                }
+            };
+            let result = envelope::assemble(&variant, &spec, points)?;
             if let Some(path) = csv {
                 let mut text = String::from(envelope::CSV_HEADER);
                 text.push('\n');
@@ -667,6 +765,44 @@ fn run(command: Command) -> Result<(), Error> {
                 print_json(&result);
             } else {
                 print_envelope(&result);
+            }
+        }
+        Command::Merge { files } => {
+            let set = shard::read_set(&files)?;
+            shard::check_set(&set)?;
+            let (path, first) = &set[0];
+            let refuse = |problem: String| InputError::ShardSet {
+                files: path.display().to_string(),
+                problem,
+            };
+            let argv = std::iter::once("tiedarch".to_string()).chain(first.args.iter().cloned());
+            let command = Cli::try_parse_from(argv)
+                .map_err(|e| {
+                    let e = e.to_string();
+                    refuse(format!(
+                        "its command line does not parse here: {}",
+                        e.lines().next().unwrap_or_default()
+                    ))
+                })?
+                .command;
+            match command {
+                Some(
+                    c @ (Command::Sweep { .. } | Command::Envelope { .. } | Command::Paper { .. }),
+                ) => {
+                    eprintln!(
+                        "merging {} shards of `tiedarch {}`",
+                        set.len(),
+                        first.args.join(" ")
+                    );
+                    return run(c, Some(set));
+                }
+                _ => {
+                    return Err(refuse(format!(
+                        "its command line `{}` is not a sharded sweep, envelope or paper run",
+                        first.args.join(" ")
+                    ))
+                    .into());
+                }
             }
         }
         Command::Keys { markdown } => {
@@ -738,22 +874,119 @@ fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, InputError> {
         .collect()
 }
 
-/// Runs every case of a sweep in parallel, with a progress bar on a terminal; Ctrl-C stops
-/// cleanly and keeps the finished rows.
-fn sweep_rows(
-    scenario: &str,
+/// The sweep's case flags, from the command line or from a study file (`--study`).
+#[derive(Args, Clone)]
+struct SweepFlags {
+    /// Built-in scenario name or TOML path.
+    #[arg(long, default_value = "paper-300")]
+    scenario: String,
+    /// Models, comma-separated.
+    #[arg(long, default_value = "mfm,sa,nsa")]
+    models: String,
+    /// ϑ range A:B:STEP (inclusive) or a comma list.
+    #[arg(long)]
+    theta: Option<String>,
+    /// Speed range in m/s, A:B:STEP or a list.
+    #[arg(long)]
+    speed: Option<String>,
+    /// Speed range in km/h, A:B:STEP or a list.
+    #[arg(long)]
+    kmh: Option<String>,
+    /// Strip lengths L_p/L, a comma list.
+    #[arg(long)]
+    lp_ratio: Option<String>,
+    /// Override a key with one value or a comma list of values (repeatable).
+    #[arg(long = "set", value_name = "KEY=V1,V2")]
+    sets: Vec<String>,
+    /// Freeze the tangent at the prestressed state.
+    #[arg(long)]
+    linearised: bool,
+    /// Time integration: direct or modal (default: the scenario's run.method).
+    #[arg(long, value_name = "modal|direct")]
+    method: Option<String>,
+}
+
+impl SweepFlags {
+    /// A study file's values as the flags they stand for (`tiedarch::study`).
+    fn of_study(path: &std::path::Path) -> Result<Self, InputError> {
+        let study = tiedarch::study::Study::read(path)?;
+        let text = |v: &Option<tiedarch::study::Values>| v.as_ref().map(|v| v.text());
+        Ok(Self {
+            scenario: study.scenario.clone().unwrap_or_else(|| "paper-300".into()),
+            models: text(&study.models).unwrap_or_else(|| "mfm,sa,nsa".into()),
+            theta: text(&study.theta),
+            speed: text(&study.speed),
+            kmh: text(&study.kmh),
+            lp_ratio: text(&study.lp_ratio),
+            sets: study.sets(),
+            linearised: study.linearised,
+            method: study.method.clone(),
+        })
+    }
+}
+
+/// A set of shard files, checked to make one whole run.
+type ShardSet = Vec<(std::path::PathBuf, ShardFile)>;
+
+/// How a sweep, envelope or paper run takes part in a sharded study.
+enum Part {
+    /// The whole case list.
+    Whole,
+    /// One shard: its cases only, into a shard file in the folder.
+    Shard(Shard, std::path::PathBuf),
+    /// The rows of a checked set of shard files (`tiedarch merge`).
+    Merge(ShardSet),
+}
+
+/// The part of this run: the merge's set, else the shard of `--shard` or of the
+/// environment (said on stderr), else the whole.
+fn part(
+    args: &ShardArgs,
+    merged: Option<ShardSet>,
+    default_dir: std::path::PathBuf,
+) -> Result<Part, InputError> {
+    if let Some(set) = merged {
+        return Ok(Part::Merge(set));
+    }
+    let env = |key: &str| std::env::var(key).ok();
+    Ok(match Shard::resolve(args.shard.as_deref(), &env)? {
+        Some((s, from)) => {
+            if from != "--shard" {
+                eprintln!("shard {s} from {from}");
+            }
+            Part::Shard(s, args.shard_dir.clone().unwrap_or(default_dir))
+        }
+        None => Part::Whole,
+    })
+}
+
+/// Writes a shard's file into `dir` and says on stdout what it holds (`what`).
+fn write_shard(file: ShardFile, dir: &std::path::Path, what: &str) -> Result<(), Error> {
+    let path = file.write(dir)?;
+    out!(
+        "shard {}/{}: {} of {} cases ({what}) -> {}",
+        file.shard,
+        file.shards,
+        file.indices.len(),
+        file.total,
+        path.display()
+    );
+    Ok(())
+}
+
+/// A sweep's case: the index of its variant and the passage.
+type SweepCase = (usize, Case);
+
+/// Every combination of the `--set KEY=V1,V2` lists (a variant each, in order) and the
+/// sweep's cases: variants outer, then models, strip lengths and speeds.
+fn sweep_cases(
     sets: &[String],
     models: &[MassModel],
     speeds: &[Speed],
     lps: &[Option<f64>],
     linearised: bool,
     method: Option<Method>,
-) -> Result<Vec<Row>, Error> {
-    use rayon::prelude::*;
-    use std::io::IsTerminal;
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    // Every combination of the --set lists is a variant, built and prestressed once.
+) -> Result<(Vec<Vec<String>>, Vec<SweepCase>), InputError> {
     let mut combos: Vec<Vec<String>> = vec![Vec::new()];
     for set in sets {
         let (key, values) = set
@@ -768,14 +1001,8 @@ fn sweep_rows(
             })
             .collect();
     }
-    let variants: Vec<Variant> = combos
-        .par_iter()
-        .map(|c| Variant::new(scenario, c))
-        .collect::<Result<_, _>>()?;
-    let cases: Vec<(usize, Case)> = variants
-        .iter()
-        .enumerate()
-        .flat_map(|(v, _)| {
+    let cases: Vec<SweepCase> = (0..combos.len())
+        .flat_map(|v| {
             models.iter().flat_map(move |&model| {
                 lps.iter().flat_map(move |&lp_ratio| {
                     speeds.iter().map(move |&speed| {
@@ -794,23 +1021,73 @@ fn sweep_rows(
             })
         })
         .collect();
+    Ok((combos, cases))
+}
+
+/// The hash of a sweep's case list: every variant's resolved scenario (so a changed
+/// scenario file is another list), every case, and whether wall times are written.
+fn sweep_hash(
+    scenario: &str,
+    combos: &[Vec<String>],
+    cases: &[SweepCase],
+    no_wall_time: bool,
+) -> Result<String, Error> {
+    let mut text = format!("no_wall_time={no_wall_time}\n");
+    for combo in combos {
+        let resolved = Scenario::load(scenario, combo)?;
+        text += &serde_json::to_string(&resolved).unwrap_or_default();
+        text.push('\n');
+    }
+    for (v, case) in cases {
+        text += &format!("{v} {case:?}\n");
+    }
+    Ok(shard::case_hash("sweep", &text))
+}
+
+/// Runs the cases `selected` (indices into `cases`) of a sweep in parallel, with a progress
+/// bar on a terminal, building only the variants they use; Ctrl-C stops cleanly and keeps
+/// the finished rows. `no_wall_time` writes 0 for the wall times.
+fn sweep_rows(
+    scenario: &str,
+    combos: &[Vec<String>],
+    cases: &[SweepCase],
+    selected: &[usize],
+    no_wall_time: bool,
+) -> Result<Vec<Row>, Error> {
+    use rayon::prelude::*;
+    use std::io::IsTerminal;
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    // Every variant the selected cases use, built and prestressed once.
+    let mut used: Vec<usize> = selected.iter().map(|&c| cases[c].0).collect();
+    used.sort_unstable();
+    used.dedup();
+    let built: Vec<Variant> = used
+        .par_iter()
+        .map(|&v| Variant::new(scenario, &combos[v]))
+        .collect::<Result<_, _>>()?;
+    let variant = |v: usize| used.binary_search(&v).map(|i| &built[i]);
     let stop = Arc::new(AtomicBool::new(false));
     let handler_stop = Arc::clone(&stop);
     // A second handler cannot be installed (e.g. in tests); the sweep then just runs on.
     let _ = ctrlc::set_handler(move || handler_stop.store(true, Ordering::SeqCst));
     let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(cases.len() as u64)
+        indicatif::ProgressBar::new(selected.len() as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
     let cancel = || stop.load(Ordering::SeqCst);
-    let results: Vec<Option<Result<Row, Error>>> = cases
+    let results: Vec<Option<Result<Row, Error>>> = selected
         .par_iter()
-        .map(|(v, case)| {
+        .map(|&c| {
+            let (v, case) = &cases[c];
             if cancel() {
                 return None;
             }
-            let out = sweep::run_case(&variants[*v], case, &cancel).map(|(row, _)| row);
+            let out = match variant(*v) {
+                Ok(variant) => sweep::run_case(variant, case, &cancel).map(|(row, _)| row),
+                Err(_) => return None,
+            };
             bar.inc(1);
             (!cancel()).then_some(out)
         })
@@ -818,13 +1095,17 @@ fn sweep_rows(
     bar.finish_and_clear();
     let mut rows = Vec::new();
     for r in results.into_iter().flatten() {
-        rows.push(r?);
+        let mut row = r?;
+        if no_wall_time {
+            row.wall_s = 0.0;
+        }
+        rows.push(row);
     }
     if cancel() {
         eprintln!(
             "interrupted: {} of {} cases finished",
             rows.len(),
-            cases.len()
+            selected.len()
         );
     }
     Ok(rows)
@@ -867,28 +1148,46 @@ fn parse_trains(text: &str, span: f64, gravity: f64) -> Result<Vec<Train>, Input
     Ok(out)
 }
 
-/// Runs an envelope with a progress bar on a terminal; Ctrl-C stops it.
+/// The hash of an envelope's case list: the resolved scenario, the trains (their axles),
+/// the speeds, the line speed, model and method, and whether wall times are written.
+fn envelope_hash(variant: &Variant, spec: &envelope::EnvelopeSpec, no_wall_time: bool) -> String {
+    let scenario = serde_json::to_string(&variant.bridge.scenario).unwrap_or_default();
+    let text = format!(
+        "no_wall_time={no_wall_time}\n{scenario}\n{:?}\n{:?}\n{:?} {:?} {:?}",
+        spec.trains, spec.speeds_mps, spec.line_speed_mps, spec.model, spec.method
+    );
+    shard::case_hash("envelope", &text)
+}
+
+/// Runs the points of the trains `trains` (indices into the spec's) with a progress bar on
+/// a terminal; Ctrl-C stops it. `no_wall_time` writes 0 for the wall times.
 fn run_envelope(
     variant: &Variant,
     spec: &envelope::EnvelopeSpec,
-) -> Result<envelope::Envelope, Error> {
+    trains: &[usize],
+    no_wall_time: bool,
+) -> Result<Vec<envelope::Point>, Error> {
     use std::io::IsTerminal;
     use std::sync::Arc;
     use std::sync::atomic::{AtomicBool, Ordering};
     let stop = Arc::new(AtomicBool::new(false));
     let handler_stop = Arc::clone(&stop);
     let _ = ctrlc::set_handler(move || handler_stop.store(true, Ordering::SeqCst));
-    let total = (spec.trains.len() * spec.speeds_mps.len()) as u64;
+    let total = (trains.len() * spec.speeds_mps.len()) as u64;
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(total)
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let result = envelope::run(variant, spec, &|| bar.inc(1), &|| {
+    let result = envelope::run_points(variant, spec, trains, &|| bar.inc(1), &|| {
         stop.load(Ordering::SeqCst)
     });
     bar.finish_and_clear();
-    result
+    let mut points = result?;
+    if no_wall_time {
+        points.iter_mut().for_each(|p| p.wall_s = 0.0);
+    }
+    Ok(points)
 }
 
 fn print_envelope(e: &envelope::Envelope) {
@@ -1129,6 +1428,6 @@ pub fn main() -> ExitCode {
         Some(Command::Gui { scenario }) => report_gui(gui(&scenario)),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(args)) => report_gui(snapshot(args)),
-        Some(command) => report(run(command)),
+        Some(command) => report(run(command, None)),
     }
 }

@@ -46,6 +46,14 @@ pub enum InputError {
         /// The built-in names.
         builtins: String,
     },
+    /// A set of shard files that does not make one whole run (`tiedarch merge`).
+    #[error("cannot merge {files}: {problem}")]
+    ShardSet {
+        /// The shard files concerned.
+        files: String,
+        /// What is wrong with them.
+        problem: String,
+    },
     /// A `--set` argument without `=`.
     #[error("invalid --set `{arg}`: expected key=value, e.g. bridge.span=300")]
     SetSyntax {

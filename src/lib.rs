@@ -12,7 +12,11 @@ pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod paper;
 pub mod scenario;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod shard;
 pub mod solvers;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod study;
 
 #[cfg(feature = "gui")]
 pub mod app;

@@ -23,7 +23,7 @@ use crate::scenario::Method;
 use crate::solvers::reduced;
 use crate::solvers::transient::TransientSettings;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -41,7 +41,7 @@ pub struct EnvelopeSpec {
 }
 
 /// The largest absolute values of the responses the checks use.
-#[derive(Debug, Clone, Copy, Default, Serialize)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct Maxima {
     /// Girder U3 at midspan, m.
     pub girder_u3_mid_m: f64,
@@ -82,8 +82,8 @@ impl Maxima {
     }
 }
 
-/// One train at one speed.
-#[derive(Debug, Clone, Serialize)]
+/// One train at one speed (read back from shard files).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Point {
     /// Train name.
     pub train: String,
@@ -92,7 +92,8 @@ pub struct Point {
     /// km/h.
     pub kmh: f64,
     /// "ok" or "diverged".
-    pub status: &'static str,
+    #[serde(deserialize_with = "super::read_back::interned")]
+    pub status: super::read_back::Name,
     /// Why it diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
@@ -100,9 +101,12 @@ pub struct Point {
     pub daf: Dafs,
     /// The dynamic maxima.
     pub dynamic: Maxima,
-    /// Largest girder vertical acceleration, low-passed to the check's band, m/s².
+    /// Largest girder vertical acceleration, low-passed to the check's band, m/s² (NaN
+    /// where diverged).
+    #[serde(deserialize_with = "super::read_back::number_or_nan")]
     pub acceleration_mps2: f64,
     /// The same without the filter, m/s².
+    #[serde(deserialize_with = "super::read_back::number_or_nan")]
     pub acceleration_unfiltered_mps2: f64,
     /// Steps and time step.
     pub steps: usize,
@@ -322,18 +326,28 @@ pub fn run(
     tick: &(dyn Fn() + Sync),
     cancel: &(dyn Fn() -> bool + Sync),
 ) -> Result<Envelope, Error> {
+    let all: Vec<usize> = (0..spec.trains.len()).collect();
+    let points = run_points(variant, spec, &all, tick, cancel)?;
+    assemble(variant, spec, points)
+}
+
+/// The points of the trains `trains` (indices into the spec's) at every speed, trains in
+/// that order, speeds ascending, in parallel (rayon): each train's static reference
+/// passage once, then its passages.
+pub fn run_points(
+    variant: &Variant,
+    spec: &EnvelopeSpec,
+    trains: &[usize],
+    tick: &(dyn Fn() + Sync),
+    cancel: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<Point>, Error> {
     check_spec(spec)?;
-    let bridge = &variant.bridge;
-    let model = &bridge.model;
-    let span = model.span;
-    let vertical_hz = variant.facts.vertical_frequencies_hz();
-    let band_hz = bridge_code::acceleration_band_hz(&vertical_hz);
-    let references: Vec<Vec<Sample>> = spec
-        .trains
+    let band_hz = bridge_code::acceleration_band_hz(&variant.facts.vertical_frequencies_hz());
+    let references: Vec<Vec<Sample>> = trains
         .par_iter()
-        .map(|t| static_passage(variant, t))
+        .map(|&t| static_passage(variant, &spec.trains[t]))
         .collect::<Result<_, _>>()?;
-    let cases: Vec<(usize, f64)> = (0..spec.trains.len())
+    let cases: Vec<(usize, f64)> = (0..trains.len())
         .flat_map(|t| spec.speeds_mps.iter().map(move |&v| (t, v)))
         .collect();
     let results: Vec<Result<Point, Error>> = cases
@@ -341,7 +355,7 @@ pub fn run(
         .map(|&(t, v)| {
             let out = run_point(
                 variant,
-                &spec.trains[t],
+                &spec.trains[trains[t]],
                 v,
                 spec,
                 &references[t],
@@ -352,7 +366,23 @@ pub fn run(
             out
         })
         .collect();
-    let points = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    results.into_iter().collect()
+}
+
+/// The envelope of the points of every train at every speed ([`run_points`] of all the
+/// trains, in order): the envelope over the trains, the code's factors with the static
+/// LM71 reference, the resonance and cancellation speeds and the checks.
+pub fn assemble(
+    variant: &Variant,
+    spec: &EnvelopeSpec,
+    points: Vec<Point>,
+) -> Result<Envelope, Error> {
+    check_spec(spec)?;
+    let bridge = &variant.bridge;
+    let model = &bridge.model;
+    let span = model.span;
+    let vertical_hz = variant.facts.vertical_frequencies_hz();
+    let band_hz = bridge_code::acceleration_band_hz(&vertical_hz);
     let envelope = envelope_of(&points, &spec.speeds_mps);
     // The code's factors and the static LM71 reference.
     let n0 = variant.facts.first_vertical_hz;

@@ -7,6 +7,7 @@ pub mod envelope;
 pub mod modal;
 pub mod passage;
 pub mod prestressed;
+pub mod read_back;
 pub mod responses;
 pub mod spectrum;
 pub mod static_live;

@@ -10,7 +10,7 @@ use crate::loads::axle_train::{Axle, AxleTrain};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
 use crate::solvers::transient::{self, Method, TransientSettings};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// How a speed is given.
@@ -91,15 +91,16 @@ pub struct Case {
     pub method: Option<Method>,
 }
 
-/// A case's result row: the fields of `tiedarch run --json`.
-#[derive(Debug, Clone, Serialize)]
+/// A case's result row: the fields of `tiedarch run --json` (read back from shard files).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Row {
     /// Scenario name.
     pub scenario: String,
     /// The variant's overrides.
     pub sets: Vec<String>,
     /// Mass model.
-    pub model: &'static str,
+    #[serde(deserialize_with = "super::read_back::interned")]
+    pub model: super::read_back::Name,
     /// ϑ (tied-arch scenarios).
     pub theta: Option<f64>,
     /// Speed, m/s.
@@ -125,7 +126,8 @@ pub struct Row {
     /// Whether the tangent was frozen.
     pub linearised: bool,
     /// "direct" or "modal".
-    pub method: &'static str,
+    #[serde(deserialize_with = "super::read_back::interned")]
+    pub method: super::read_back::Name,
     /// Modes superposed (modal method only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes: Option<usize>,
@@ -138,7 +140,8 @@ pub struct Row {
     /// The same peaks with their amplitudes and the modes they match.
     pub peaks: Vec<Peak>,
     /// "ok" or "diverged".
-    pub status: &'static str,
+    #[serde(deserialize_with = "super::read_back::interned")]
+    pub status: super::read_back::Name,
     /// Why it diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,

@@ -315,14 +315,17 @@ fn failed(job: &Job, key: String, e: &Error) -> Outcome {
     }
 }
 
-/// Runs (or reads from the cache) every job, in parallel, with a progress bar.
-pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Results, Error> {
-    use rayon::prelude::*;
-    let cache = options.out.join("cache");
-    std::fs::create_dir_all(&cache).map_err(|e| io_error(&cache, e))?;
-    // Deduplicate: the same passage asked with and without histories runs once, with.
-    let mut unique: Vec<(Job, String)> = Vec::new();
-    let mut all: Vec<(Job, String)> = Vec::new();
+/// The scenario of every study of the paper.
+const SCENARIO: &str = "paper-300";
+
+/// A job with its cache key.
+type Keyed = (Job, String);
+
+/// The unique passages of `jobs` with their cache keys (the same passage asked with and
+/// without histories is one, with), and every job with its key.
+fn keyed(scenario: &str, jobs: &[Job]) -> Result<(Vec<Keyed>, Vec<Keyed>), Error> {
+    let mut unique: Vec<Keyed> = Vec::new();
+    let mut all: Vec<Keyed> = Vec::new();
     for job in jobs {
         let key = job.key(scenario)?;
         all.push((job.clone(), key.clone()));
@@ -331,9 +334,24 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
             None => unique.push((job.clone(), key)),
         }
     }
+    Ok((unique, all))
+}
+
+/// The cache folder `OUT/cache`, created if missing.
+fn cache_dir(options: &Options) -> Result<PathBuf, Error> {
+    let cache = options.out.join("cache");
+    std::fs::create_dir_all(&cache).map_err(|e| io_error(&cache, e))?;
+    Ok(cache)
+}
+
+/// A job to run: the job, its key and its cache file.
+type Todo = (Job, String, PathBuf);
+
+/// The cached outcomes of `jobs`, and the jobs the cache lacks.
+fn look_up(cache: &Path, jobs: &[Keyed]) -> (HashMap<String, Outcome>, Vec<Todo>) {
     let mut outcomes = HashMap::new();
     let mut todo = Vec::new();
-    for (job, key) in &unique {
+    for (job, key) in jobs {
         let file = cache.join(format!("{}.json", hash(key)));
         let cached = std::fs::read_to_string(&file)
             .ok()
@@ -346,13 +364,22 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
             None => todo.push((job.clone(), key.clone(), file)),
         }
     }
-    let missing = if options.cache_only {
-        std::mem::take(&mut todo).len()
-    } else {
-        0
-    };
-    // Variants (build + prestress + modes) for the jobs left, and the base.
-    let mut needed: Vec<Vec<String>> = vec![Vec::new()];
+    (outcomes, todo)
+}
+
+/// The variants built for a run, by their overrides.
+type Variants = BTreeMap<Vec<String>, Result<Variant, Error>>;
+
+/// Builds the variants (build + prestress + modes) of `todo` and of `extra`, runs `todo`
+/// in parallel (rayon) with one progress bar and writes every outcome into the cache.
+fn compute(
+    scenario: &str,
+    mut todo: Vec<Todo>,
+    extra: &[Vec<String>],
+    progress: bool,
+) -> (Variants, Vec<Outcome>) {
+    use rayon::prelude::*;
+    let mut needed: Vec<Vec<String>> = extra.to_vec();
     for (job, _, _) in &todo {
         if !needed.contains(&job.sets) {
             needed.push(job.sets.clone());
@@ -362,9 +389,8 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
         .par_iter()
         .map(|sets| Variant::new(scenario, sets))
         .collect();
-    let variants: BTreeMap<Vec<String>, Result<Variant, Error>> =
-        needed.into_iter().zip(built).collect();
-    let bar = if options.progress {
+    let variants: Variants = needed.into_iter().zip(built).collect();
+    let bar = if progress {
         let bar = indicatif::ProgressBar::new(todo.len() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
@@ -381,7 +407,7 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
         let w = |j: &Job| (j.solver == Solver::DirectFull, -(j.theta * 1e3) as i64);
         w(&b.0).cmp(&w(&a.0))
     });
-    let done: Vec<Result<Outcome, Error>> = todo
+    let done: Vec<Outcome> = todo
         .par_iter()
         .map(|(job, key, file)| {
             let o = match &variants[&job.sets] {
@@ -393,13 +419,27 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
                 let _ = std::fs::write(file, text);
             }
             bar.inc(1);
-            Ok(o)
+            o
         })
         .collect();
     bar.finish_and_clear();
-    let computed = todo.len();
+    (variants, done)
+}
+
+/// Runs (or reads from the cache) every job, in parallel, with a progress bar.
+pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Results, Error> {
+    let cache = cache_dir(options)?;
+    let (unique, all) = keyed(scenario, jobs)?;
+    let (mut outcomes, mut todo) = look_up(&cache, &unique);
+    let missing = if options.cache_only {
+        std::mem::take(&mut todo).len()
+    } else {
+        0
+    };
+    // The base variant too: its modes and geometry are Fig. 4.
+    let (variants, done) = compute(scenario, todo, &[Vec::new()], options.progress);
+    let computed = done.len();
     for o in done {
-        let o = o?;
         outcomes.insert(o.key.clone(), o);
     }
     let base = match variants.get(&Vec::new()) {
@@ -419,6 +459,54 @@ pub fn run_jobs(scenario: &str, jobs: &[Job], options: &Options) -> Result<Resul
     })
 }
 
+/// The paper's case list as a sharded run sees it.
+#[derive(Debug, Clone)]
+pub struct CaseList {
+    /// The hash of every passage's cache key, in order.
+    pub cases: String,
+    /// The cache file of every passage (`OUT/cache/<name>`), in order.
+    pub files: Vec<String>,
+    /// The passages not in the cache.
+    pub missing: usize,
+}
+
+/// The paper's passages of `options` (their hash, cache files, and how many the cache
+/// lacks), with the variant of each passage (its overrides) as its shard group.
+fn case_list(options: &Options) -> Result<(CaseList, Vec<Keyed>, Vec<usize>), Error> {
+    let cache = cache_dir(options)?;
+    let (unique, _) = keyed(SCENARIO, &figures::Plan::new(options).jobs())?;
+    let keys: Vec<&str> = unique.iter().map(|(_, k)| k.as_str()).collect();
+    let (_, todo) = look_up(&cache, &unique);
+    let groups = crate::shard::groups_of(&unique.iter().map(|(j, _)| &j.sets).collect::<Vec<_>>());
+    let list = CaseList {
+        cases: crate::shard::case_hash("paper", &keys.join("\n")),
+        files: keys.iter().map(|k| format!("{}.json", hash(k))).collect(),
+        missing: todo.len(),
+    };
+    Ok((list, unique, groups))
+}
+
+/// The paper's case list of `options` and how much of it the cache holds.
+pub fn cases(options: &Options) -> Result<CaseList, Error> {
+    case_list(options).map(|(list, _, _)| list)
+}
+
+/// Runs one shard of the paper's passages into the shared cache `OUT/cache` (those already
+/// there are kept): whole variants, so a variant's dead-load state and modes are built on
+/// one shard only; no figures, no report. Returns the case list, this shard's passages
+/// (indices into it) and how many were computed now.
+pub fn run_shard(
+    options: &Options,
+    shard: crate::shard::Shard,
+) -> Result<(CaseList, Vec<usize>, usize), Error> {
+    let (list, unique, groups) = case_list(options)?;
+    let mine = shard.cases(&groups);
+    let selected: Vec<Keyed> = mine.iter().map(|&i| unique[i].clone()).collect();
+    let (_, todo) = look_up(&cache_dir(options)?, &selected);
+    let (_, done) = compute(SCENARIO, todo, &[], options.progress);
+    Ok((list, mine, done.len()))
+}
+
 /// The modes of the base variant (Fig. 4).
 pub fn base_modes(results: &Results) -> &[Mode] {
     &results.base.facts.modes
@@ -429,10 +517,9 @@ pub fn reproduce(options: &Options) -> Result<PathBuf, Error> {
     let start = web_time::Instant::now();
     let plan = figures::Plan::new(options);
     let jobs = plan.jobs();
-    let scenario = "paper-300";
     std::fs::create_dir_all(&options.out).map_err(|e| io_error(&options.out, e))?;
     plot::register_font();
-    let results = run_jobs(scenario, &jobs, options)?;
+    let results = run_jobs(SCENARIO, &jobs, options)?;
     let compute_s = start.elapsed().as_secs_f64();
     let drawn = figures::draw_all(&plan, &results, &options.out)?;
     let path = options.out.join("REPORT.md");
