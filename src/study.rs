@@ -90,9 +90,15 @@ impl Study {
 
     /// Parses a study's TOML text; `name` names it in errors.
     pub fn parse(name: &str, text: &str) -> Result<Self, InputError> {
-        toml::from_str(text).map_err(|e| InputError::Syntax {
-            source_name: name.to_string(),
-            message: e.message().replace('\n', " "),
+        toml::from_str(text).map_err(|e| {
+            InputError::invalid(
+                "--study",
+                name,
+                format!(
+                    "a TOML study file of the sweep's keys ({})",
+                    e.message().replace('\n', " ")
+                ),
+            )
         })
     }
 
