@@ -149,15 +149,6 @@ fn compared(d: &Dafs) -> [f64; 6] {
     .map(|x| x.unwrap())
 }
 
-const COMPARED: [&str; 6] = [
-    "u3 0.50",
-    "u3 0.75",
-    "crown",
-    "hanger N",
-    "girder M2",
-    "hanger dN",
-];
-
 /// Relative differences of modal against direct.
 fn differences(direct: &Dafs, modal: &Dafs) -> [f64; 6] {
     let (a, b) = (compared(direct), compared(modal));
