@@ -183,7 +183,8 @@ type Points = fn(&Outcome) -> Vec<(f64, f64)>;
 /// What a figure plots of an outcome.
 type Value = fn(&Outcome) -> Option<f64>;
 
-/// A DAF curve over ϑ: the stable points and the ϑ of the diverged ones.
+/// A DAF curve over ϑ: the stable points and the ϑ of the diverged ones (and of those
+/// past the moving mass's stability limit, not run).
 fn curve(
     r: &Results,
     thetas: &[f64],
@@ -194,7 +195,7 @@ fn curve(
     let mut diverged = Vec::new();
     for &t in thetas {
         match r.get(&job(t)) {
-            Some(o) if o.diverged => diverged.push(t),
+            Some(o) if o.diverged || o.unstable => diverged.push(t),
             Some(o) => {
                 if let Some(v) = value(o) {
                     ok.push((t, v));
@@ -234,7 +235,7 @@ fn add_curve(
     }
     if !div.is_empty() {
         p.series.push(Series::new(
-            format!("{label}: diverged"),
+            format!("{label}: diverged or past the stability limit"),
             colour,
             Mark::DivergedCrosses,
             div.into_iter().map(|t| (t, f64::NAN)).collect(),
@@ -518,6 +519,14 @@ fn fig6(r: &Results, plan: &Plan) -> Figure {
                     .map(|(t, u)| (*t, u * 1e3))
                     .collect();
             let mut a: Vec<(f64, f64)> = tr.t.iter().zip(&tr.a075).map(|(t, a)| (*t, *a)).collect();
+            if o.unstable {
+                for panel in [&mut disp, &mut acc, &mut fft] {
+                    panel
+                        .notes
+                        .push(format!("{label}: past the stability limit, not run"));
+                }
+                continue;
+            }
             if o.diverged {
                 let at = o.diverged_at_s.unwrap_or(f64::NAN);
                 let peak = d.iter().map(|q| q.1.abs()).fold(0.0, f64::max);
@@ -629,6 +638,11 @@ fn distribution_figure(
                         "{label}: diverged at t = {:.2} s, no distribution",
                         o.diverged_at_s.unwrap_or(f64::NAN)
                     ));
+                    continue;
+                }
+                if o.unstable {
+                    p.notes
+                        .push(format!("{label}: past the stability limit, not run"));
                     continue;
                 }
                 p.series

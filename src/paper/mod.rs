@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 /// Bump when a change of the code changes results (part of every cache key, with the
 /// crate version).
-pub const CACHE_SCHEMA: u32 = 3;
+pub const CACHE_SCHEMA: u32 = 4;
 
 pub use crate::solvers::transient::Integration;
 
@@ -149,6 +149,13 @@ pub struct Outcome {
     pub f1_hz: f64,
     /// Whether the run diverged.
     pub diverged: bool,
+    /// Whether the passage was past the moving mass's stability limit with the whole span
+    /// loaded, and so not run ([`crate::analyses::sweep::Row::status`] `unstable`).
+    #[serde(default)]
+    pub unstable: bool,
+    /// That limit as ϑ (strips with the centripetal term).
+    #[serde(default)]
+    pub stability_limit_theta: Option<f64>,
     /// Why the passage could not be run at all (the variant's dead-load state or modes
     /// failed, or its quasi-static reference): no result.
     pub failed: Option<String>,
@@ -235,6 +242,8 @@ fn outcome(job: &Job, key: String, variant: &Variant) -> Result<Outcome, Error> 
         solver: job.solver.name().to_string(),
         f1_hz: variant.facts.first_vertical_hz,
         diverged,
+        unstable: row.status == "unstable",
+        stability_limit_theta: row.stability_limit_theta,
         failed: None,
         diverged_at_s: diverged.then(|| result.history.last().map_or(0.0, |s| s.time)),
         message: row.message,
@@ -261,6 +270,8 @@ fn failed(job: &Job, key: String, e: &Error) -> Outcome {
         solver: job.solver.name().to_string(),
         f1_hz: 0.0,
         diverged: false,
+        unstable: false,
+        stability_limit_theta: None,
         failed: Some(e.to_string()),
         diverged_at_s: None,
         message: Some(e.to_string()),

@@ -52,18 +52,19 @@ fn f2(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.2}"))
 }
 
-/// A DAF cell: the value, `div.` or `fail`.
+/// A DAF cell: the value, `div.`, `unst.` or `fail`.
 fn cell(o: Option<&Outcome>, value: fn(&Outcome) -> Option<f64>) -> String {
     match o {
         None => "-".into(),
         Some(o) if o.failed.is_some() => "fail".into(),
         Some(o) if o.diverged => "div.".into(),
+        Some(o) if o.unstable => "unst.".into(),
         Some(o) => f2(value(o)),
     }
 }
 
 fn ok(o: Option<&Outcome>) -> Option<&Outcome> {
-    o.filter(|o| o.failed.is_none() && !o.diverged)
+    o.filter(|o| o.failed.is_none() && !o.diverged && !o.unstable)
 }
 
 /// |Φ_ref − Φ_x| / Φ_ref · 100 (the paper's "percentage error" of a model against NSA).
@@ -101,11 +102,26 @@ fn diverged_from(r: &Results, thetas: &[f64], job: impl Fn(f64) -> Job) -> Optio
         .find(|&t| r.get(&job(t)).is_some_and(|o| o.diverged))
 }
 
+/// The lowest ϑ whose passage is past the stability limit, and that limit.
+fn unstable_from(r: &Results, thetas: &[f64], job: impl Fn(f64) -> Job) -> Option<(f64, f64)> {
+    thetas.iter().copied().find_map(|t| {
+        r.get(&job(t))
+            .filter(|o| o.unstable)
+            .map(|o| (t, o.stability_limit_theta.unwrap_or(f64::NAN)))
+    })
+}
+
 fn daf050(o: &Outcome) -> Option<f64> {
     o.daf.girder_u3_050
 }
 fn daf075(o: &Outcome) -> Option<f64> {
     o.daf.girder_u3_075
+}
+
+/// The speed per unit ϑ of the run, m/s (eq. 13 read literally).
+fn speed_scale(plan: &Plan, r: &Results) -> f64 {
+    r.get(&plan.fig5(MassModel::Mfm, plan.thetas[0]))
+        .map_or(f64::NAN, |o| o.speed_mps / o.theta)
 }
 
 /// The report's text.
@@ -160,13 +176,12 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
          plot also marks α = c/(2 f1 L) = {:.3} ϑ along its top edge. Nothing is rescaled.\n",
         plan.solver_fig5.name(),
         plan.solver.name(),
-        r.get(&plan.fig5(MassModel::Mfm, plan.thetas[0]))
-            .map_or(f64::NAN, |o| o.speed_mps / o.theta),
+        speed_scale(plan, r),
         base_alpha
     );
     let _ = writeln!(
         w,
-        "Colours: MFM blue, SA green, NSA (the paper's) vermilion, NSA-C (the spec's consistent moving mass) purple, in every figure; in the parameter figures the shade and the marker are the parameter (lightest = first value). A cross on a panel's floor is a passage that diverged (never drawn as a value).\n"
+        "Colours: MFM blue, SA green, NSA (the paper's) vermilion, NSA-C (the spec's consistent moving mass) purple, in every figure; in the parameter figures the shade and the marker are the parameter (lightest = first value). A cross on a panel's floor is a passage that diverged or, past the moving mass's stability limit, was not run (never drawn as a value).\n"
     );
     let _ = writeln!(w, "## Figures\n");
     for f in figs {
@@ -251,7 +266,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     }
     let _ = writeln!(
         w,
-        "\n`div.`: the passage diverged (the run stops when the girder displacement exceeds ten times its largest static value, on NaN or when Newton fails).\n"
+        "\n`div.`: the passage diverged (the run stops when the girder displacement exceeds ten times its largest static value, on NaN or when Newton fails). `unst.`: past the moving mass's stability limit with the whole span loaded (the strip covers the whole span): not run, since no DAF there is a design value.\n"
     );
     let _ = writeln!(w, "| | paper | tiedarch (literal ϑ) |");
     let _ = writeln!(w, "|---|---|---|");
@@ -287,7 +302,11 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
             None => "none stable".into(),
         };
         let div = diverged_from(r, &plan.thetas, |t| plan.fig5(m, t))
-            .map_or(String::new(), |t| format!("; diverged from ϑ = {t}"));
+            .map_or(String::new(), |t| format!("; diverged from ϑ = {t}"))
+            + &unstable_from(r, &plan.thetas, |t| plan.fig5(m, t))
+                .map_or(String::new(), |(t, limit)| {
+                    format!("; past the stability limit (ϑ = {limit:.3}) from ϑ = {t}")
+                });
         let _ = writeln!(w, "| {name} | {paper} | {ours}{div} |");
     }
     let mfm_peak = range(r, &plan.thetas, |t| plan.fig5(MassModel::Mfm, t), daf075).map(|v| v.2);
@@ -300,14 +319,18 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         plan.thetas.get(1).map_or(0.0, |b| b - plan.thetas[0])
     );
     let ratio = mfm_peak.map(|p| 1.235 / p);
-    let nsa_div = diverged_from(r, &plan.thetas, |t| plan.fig5(MassModel::Nsa, t))
-        .map_or("-".into(), |t| t.to_string());
     let nsa_stable = plan
         .thetas
         .iter()
         .copied()
         .filter(|&t| ok(r.get(&plan.fig5(MassModel::Nsa, t))).is_some())
         .fold(f64::NAN, f64::max);
+    let limit = plan.thetas.iter().find_map(|&t| {
+        r.get(&plan.fig5(MassModel::Nsa, t))
+            .and_then(|o| o.stability_limit_theta)
+    });
+    let past = unstable_from(r, &plan.thetas, |t| plan.fig5(MassModel::Nsa, t))
+        .map_or("-".into(), |(t, _)| t.to_string());
     let _ = writeln!(
         w,
         "\n**Speed scale (ambiguity of the paper).** Eq. 13 read literally makes the paper's lowest \
@@ -326,12 +349,16 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         w,
         "**NSA on the literal scale (finding).** The centripetal term acts like a compressive force \
          λc² over the loaded length; with the whole span loaded the frozen bridge loses stability at \
-         ϑ ≈ 0.55 (c ≈ 171 m/s; bisection on the Cholesky factorisation of K_T0 + K_cen, README). Above \
-         that the response grows: with this run's solver the paper's NSA (with its ∂λ/∂t point terms \
-         at front and tail) diverges from ϑ = {nsa_div} (with the full tangent, README's sweep, already \
-         from ϑ = 0.76); NSA-C, without those terms, stays bounded but reaches DAFs far above the paper's. \
-         The paper's NSA range 1.53-2.89 cannot be reproduced on the literal scale; where NSA is \
-         stable (here up to ϑ = {nsa_stable}) it lies above SA, the paper's qualitative finding.\n"
+         ϑ = {} (c = {:.1} m/s; the reduced model's Rayleigh-Ritz estimate of the speed at which \
+         K_T0 plus the centripetal stiffness stops being positive definite, README's \"The moving \
+         mass's stability limit\"). Past it the strip of Fig. 5, as long as the span, leaves the \
+         loaded bridge no stable equilibrium, so NSA and NSA-C are reported as such from ϑ = {past} and \
+         not run: no DAF there is a design value (run anyway, the linearised passages grow without \
+         bound or reach DAFs far above the paper's). The paper's NSA range 1.53-2.89 cannot be \
+         reproduced on the literal scale; where NSA is stable (here up to ϑ = {nsa_stable}) it lies \
+         above SA, the paper's qualitative finding.\n",
+        limit.map_or("-".into(), |l| format!("{l:.3}")),
+        limit.map_or(f64::NAN, |l| l * speed_scale(plan, r)),
     );
 
     // Fig. 6.
@@ -367,6 +394,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
                 "diverged at t = {:.2} s",
                 o.diverged_at_s.unwrap_or(f64::NAN)
             ),
+            Some(o) if o.unstable => "past the stability limit, not run".into(),
             o => format!("DAF {}", cell(o, daf075)),
         };
         let _ = writeln!(
