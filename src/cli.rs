@@ -171,7 +171,7 @@ enum Command {
         json: bool,
         /// A study file (TOML: scenario, models, speeds, strip lengths and the `[set]` axes)
         /// in place of the case flags.
-        #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["scenario", "models", "theta", "speed", "kmh", "lp_ratio", "sets", "linearised", "method"])]
+        #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["scenario", "models", "theta", "speed", "kmh", "lp_ratio", "sets", "integration"])]
         study: Option<std::path::PathBuf>,
         /// Write 0 for every passage's wall time (wall_s), the one output that differs
         /// between two runs of the same cases, so outputs compare byte for byte.
