@@ -66,10 +66,13 @@ pub struct Mode {
     pub shape: Vec<f64>,
 }
 
+/// The shift-invert Lanczos's shift σ, (rad/s)²: slightly below zero, so that K_T − σM
+/// stays positive definite.
+pub const SHIFT: f64 = -1e-2;
+
 /// The lowest `count` modes of the prestressed bridge.
 pub fn modes(bridge: &PrestressedBridge, count: usize) -> Result<Vec<Mode>> {
-    // Shift slightly below zero so that K_T − σM stays positive definite.
-    let pairs = eigen::lowest_modes(bridge.tangent(), &bridge.mass, count, -1e-2)?;
+    let pairs = eigen::lowest_modes(bridge.tangent(), &bridge.mass, count, SHIFT)?;
     Ok(pairs
         .values
         .iter()

@@ -9,7 +9,7 @@
 //! factorisation of K − σM; the Ritz pairs of the tridiagonal matrix are accepted when
 //! their residual bound |β_j s_ji| is below the tolerance.
 
-use super::linear::{LinearSolver, add_scaled, diagonal, multiply};
+use super::linear::{LinearSolver, add_scaled, diagonal, dot, multiply};
 use crate::assembly::SparseMatrix;
 use crate::error::SolverError;
 use faer::linalg::matmul::matmul;
@@ -27,10 +27,6 @@ pub struct Eigenpairs {
     pub vectors: Vec<Vec<f64>>,
     /// Lanczos steps (solves) taken.
     pub iterations: usize,
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A deterministic start vector weighted by the mass diagonal.
@@ -95,9 +91,10 @@ pub fn lanczos(
     let mut beta: Vec<f64> = Vec::new();
     let mut w = op(&start_vector(m, 0));
     let mut seed = 1;
-    let step = match wanted {
+    let step = |j: usize| match wanted {
         Wanted::Count(count) => count.max(10),
-        Wanted::Below(_) => 24,
+        // How many modes lie below the limit is not known: checks a quarter apart.
+        Wanted::Below(_) => (j / 4).max(24),
     };
     let mut next_check = match wanted {
         Wanted::Count(count) => 2 * count + 20,
@@ -234,7 +231,7 @@ pub fn lanczos(
                     iterations: j,
                 });
             }
-            next_check = (j + step).min(n);
+            next_check = (j + step(j)).min(n);
         }
     }
 }

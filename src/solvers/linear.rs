@@ -211,6 +211,11 @@ pub fn add_scaled(a: &SparseMatrix, s: f64, b: &SparseMatrix) -> SparseMatrix {
     out
 }
 
+/// The dot product of two vectors.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 /// The diagonal of a sparse matrix.
 pub fn diagonal(a: &SparseMatrix) -> Vec<f64> {
     let col_ptr = a.symbolic().col_ptr();

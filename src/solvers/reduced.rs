@@ -32,7 +32,9 @@
 //! girder at that instant, its weight and the moving mass's interaction forces
 //! −(M_ns ä + C_ns u̇ + K_ns u) at the modal state.
 
+use super::eigen::{self, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
+use super::linear::dot;
 use super::transient::{
     Growth, Progress, Record, Schedule, StepOutcome, StepRule, Stepper, TransientSettings,
     integrator,
@@ -229,30 +231,26 @@ impl ReducedModel {
     pub fn new(bridge: &PrestressedBridge, cutoff_hz: f64) -> Result<Self, Error> {
         check_cutoff(cutoff_hz)?;
         let n = bridge.model.n_equations;
-        let mut count = 32.min(n);
-        let modes = loop {
-            let modes = modal::modes(bridge, count)?;
-            let highest = modes.last().map_or(0.0, |m| m.frequency_hz);
-            if highest >= cutoff_hz || count >= n {
-                break modes;
-            }
-            // Mode counts grow about in proportion to frequency here (girder, ribs and
-            // hanger strings): aim past the cut-off.
-            let aim = (count as f64 * 1.2 * cutoff_hz / highest.max(1e-9)).ceil() as usize;
-            count = aim.clamp(count + 16, 2 * count).min(n);
-        };
-        let below: Vec<&modal::Mode> = modes
-            .iter()
-            .filter(|m| m.frequency_hz < cutoff_hz)
+        // One Lanczos run until every mode below the cut-off has converged.
+        let limit = (2.0 * std::f64::consts::PI * cutoff_hz).powi(2);
+        let pairs = eigen::lanczos(
+            bridge.tangent(),
+            &bridge.mass,
+            Wanted::Below(limit),
+            modal::SHIFT,
+        )?;
+        let below: Vec<usize> = (0..pairs.values.len())
+            .filter(|&i| pairs.values[i] < limit)
             .collect();
         if below.is_empty() {
-            return Err(no_mode_below(cutoff_hz, modes.first().map(|m| m.frequency_hz)).into());
+            let first = pairs
+                .values
+                .first()
+                .map(|w2| w2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));
+            return Err(no_mode_below(cutoff_hz, first).into());
         }
-        let omega2: Vec<f64> = below
-            .iter()
-            .map(|m| (2.0 * std::f64::consts::PI * m.frequency_hz).powi(2))
-            .collect();
-        let shapes = DMatrix::from_fn(n, below.len(), |i, j| below[j].shape[i]);
+        let omega2: Vec<f64> = below.iter().map(|&i| pairs.values[i].max(0.0)).collect();
+        let shapes = DMatrix::from_fn(n, below.len(), |i, j| pairs.vectors[below[j]][i]);
         Self::with_modes(bridge, cutoff_hz, omega2, shapes)
     }
 
@@ -324,7 +322,6 @@ impl ReducedModel {
             .map(|p| p.select_columns(kept.iter()))
             .collect();
         let r = kept.len();
-        // The local dofs a track-line force reaches, and the equations they scatter to.
         // The local dofs a track-line force reaches in `active` directions (the test
         // functions' support), and the equations they scatter to.
         let reach = |active: [bool; 3]| {
@@ -675,8 +672,7 @@ impl ReducedModel {
         out
     }
 
-    /// Adds one point of the track line, on track element `k` with shape functions
-    /// `shape`, carrying `w`: its weight to the force, and its moving-mass terms as
+    /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`: its weight to the force, and its moving-mass terms as
     /// rank-one stations (one per direction the modes move in).
     fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
@@ -847,6 +843,11 @@ struct Stations {
 }
 
 impl Stations {
+    /// A station's b_M q̈ + b_C q̇ + b_K q at the state `x` = [q̈, q̇, q].
+    fn value(b: [&[f64]; 3], x: [&DVector<f64>; 3]) -> f64 {
+        b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum()
+    }
+
     /// Each station's a, b_M, b_C, b_K rows.
     fn iter(&self, r: usize) -> impl Iterator<Item = (&(usize, Row12), &[f64], [&[f64]; 3])> {
         self.points.iter().enumerate().map(move |(i, p)| {
@@ -858,10 +859,6 @@ impl Stations {
             )
         })
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A force on the static-correction columns: a multiple of the running sums of a unit
@@ -980,7 +977,7 @@ impl Loading {
     /// The whole elements' part of one of the moving mass's matrices over the modes
     /// (k: 0 mass, 1 Coriolis, 2 centripetal) as f (S_hi − S_lo) of two running sums,
     /// None where it has none.
-    fn whole<'m>(
+    fn whole_sums<'m>(
         &self,
         model: &'m ReducedModel,
         k: usize,
@@ -994,14 +991,14 @@ impl Loading {
     fn interaction(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> DVector<f64> {
         let mut out = DVector::zeros(model.len());
         for (k, x) in x.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole(model, k) {
+            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
                 out.gemv(f, hi, x, 1.0);
                 out.gemv(-f, lo, x, 1.0);
             }
         }
         let r = model.len();
         for (_, a, b) in self.stations.iter(r) {
-            let value: f64 = b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum();
+            let value = Stations::value(b, x);
             out.iter_mut().zip(a).for_each(|(o, a)| *o += value * a);
         }
         out
@@ -1010,7 +1007,7 @@ impl Loading {
     /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`.
     fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
         for (k, c) in c.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole(model, k) {
+            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
                 let f = c * f;
                 effective
                     .iter_mut()
@@ -1055,7 +1052,7 @@ impl Loading {
             }
         }
         for (&(k, n), _, b) in self.stations.iter(model.len()) {
-            let value: f64 = b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum();
+            let value = Stations::value(b, x);
             for (c, row) in &model.track[k].columns {
                 columns[*c] -= value * row.dot(&n);
             }
