@@ -278,6 +278,9 @@ struct SnapshotArgs {
     /// Displacement exaggeration.
     #[arg(long, default_value_t = 20.0)]
     exaggeration: f64,
+    /// Time integration: reduced, linearised or nonlinear (as for `run`).
+    #[arg(long, value_enum, default_value_t = Integration::Reduced)]
+    integration: Integration,
     /// Output PNG.
     #[arg(long)]
     out: std::path::PathBuf,
@@ -324,6 +327,7 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
         width: args.width,
         height: args.height,
         exaggeration: args.exaggeration,
+        integration: args.integration,
         quantity: tiedarch::render::geometry::Quantity::AxialForce,
         preset: tiedarch::render::camera::ViewPreset::Perspective,
     };

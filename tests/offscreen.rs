@@ -10,6 +10,7 @@ use tiedarch::app::solver::Until;
 use tiedarch::render::camera::ViewPreset;
 use tiedarch::render::geometry::Quantity;
 use tiedarch::scenario::Scenario;
+use tiedarch::solvers::transient::Integration;
 
 #[test]
 fn offscreen_snapshot_matches_the_stored_image() {
@@ -21,6 +22,7 @@ fn offscreen_snapshot_matches_the_stored_image() {
         width: 640,
         height: 360,
         exaggeration: 20.0,
+        integration: Integration::Reduced,
         quantity: Quantity::AxialForce,
         preset: ViewPreset::Perspective,
     };

@@ -18,12 +18,19 @@ use tiedarch::scenario::Scenario;
 
 const WAIT: Duration = Duration::from_secs(120);
 
+/// The app on paper-300, paused, without the background DAF curves (their progress
+/// would change the pictures).
 fn harness() -> Harness<'static, TiedArchApp> {
+    harness_with(false)
+}
+
+fn harness_with(curves: bool) -> Harness<'static, TiedArchApp> {
     let options = AppOptions {
         scenario: Scenario::load("paper-300", &[]).expect("paper-300"),
         settings: RunSettings::default(),
         autoplay: false,
         deterministic: true,
+        curves,
     };
     let mut h = Harness::builder()
         .with_size((1280.0, 720.0))
@@ -77,14 +84,36 @@ fn mid_passage_nsa_0_38() {
 }
 
 #[test]
-fn daf_curve_after_a_finished_run() {
-    let mut h = harness();
-    let end = h.state().solver.latest().end_time;
-    step_to(&mut h, end + 1.0);
-    assert_eq!(h.state().solver.latest().status, RunStatus::Finished);
-    assert!(!h.state().solver.latest().daf_curve.is_empty());
+fn the_daf_curves_fill_in_the_background_up_to_the_stability_limit() {
+    let mut h = harness_with(true);
     h.state_mut().view.tab = PlotTab::DafCurve;
+    let snap = h
+        .state()
+        .solver
+        .wait_for(WAIT, |s| s.sweep.is_none() && !s.daf_curve.is_empty());
+    assert!(snap.sweep.is_none(), "the curves did not end in {WAIT:?}");
+    let limit = snap.stability_limit_theta.expect("paper-300 has a limit");
+    assert!((limit - 0.546).abs() < 0.01, "{limit}");
+    // MFM and SA at every speed; NSA and NSA-C only below the limit (not run past it).
+    let count = |m| snap.daf_curve.iter().filter(|p| p.model == m).count();
+    assert_eq!(count(MassModel::Mfm), 50);
+    assert_eq!(count(MassModel::Sa), 50);
+    for m in [MassModel::Nsa, MassModel::NsaC] {
+        assert_eq!(count(m), 27, "{m:?}");
+        assert!(
+            snap.daf_curve
+                .iter()
+                .filter(|p| p.model == m)
+                .all(|p| p.theta < limit)
+        );
+    }
+    assert!(
+        snap.daf_curve
+            .iter()
+            .all(|p| p.midspan().is_finite() && p.midspan() > 0.9)
+    );
     h.run_steps(3);
+    h.get_by_label_contains("past the stability limit (whole span loaded)");
     h.snapshot("daf_curve");
 }
 
@@ -251,26 +280,6 @@ fn comparison_of_the_four_models_mid_passage() {
 }
 
 #[test]
-fn the_sweep_button_sends_the_sweep_and_fills_the_curve() {
-    let mut h = harness();
-    h.state_mut().view.tab = PlotTab::DafCurve;
-    h.run_steps(2);
-    h.get_by_label("Sweep θ (MFM, SA, NSA)").click();
-    h.run_steps(2);
-    assert!(was_sent(&h, |c| matches!(
-        c,
-        Command::Sweep { thetas, models } if thetas.len() == 10 && models.len() == 3
-    )));
-    let snap = h.state().solver.wait_for(WAIT, |s| !s.daf_curve.is_empty());
-    let first = snap.daf_curve[0];
-    assert_eq!(first.model, MassModel::Mfm);
-    assert!((first.theta - 0.1).abs() < 1e-12);
-    assert!(first.daf > 0.9 && first.daf < 1.2, "{first:?}");
-    h.run_steps(2);
-    h.get_by_label_contains("sweep running:");
-}
-
-#[test]
 fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     let mut h = harness();
     h.get_by_label("moving load").click();
@@ -297,13 +306,13 @@ fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     step_to(&mut h, end + 1.0);
     let snap = h.state().solver.latest();
     assert_eq!(snap.status, RunStatus::Finished);
-    let point = snap.daf_curve.first().copied().expect("a DAF point");
-    assert!(point.daf > 0.9 && point.daf < 2.0, "{point:?}");
+    let point = snap.daf_curve.first().cloned().expect("a DAF point");
+    assert!(point.midspan() > 0.9 && point.midspan() < 2.0, "{point:?}");
     h.state_mut().view.tab = PlotTab::DafCurve;
     h.run_steps(3);
     // The markers of the train's resonances are named, and the sweep is in km/h.
     h.get_by_label_contains("resonance v = n·D/i, n1 and n2 (HSLM-A3, D = 20 m)");
-    h.get_by_label("Sweep 100 … 420 km/h, HSLM-A3 (MFM, SA, NSA)");
+    h.get_by_label_contains("100 … 420 km/h, HSLM-A3");
     h.get_by_label_contains("Φ2 = ");
     h.snapshot("daf_curve_hslm_a3");
 }
@@ -351,8 +360,11 @@ fn a_train_of_the_users_runs_from_its_toml_and_a_bad_one_is_refused_naming_the_f
     step_to(&mut h, snap.end_time + 1.0);
     let snap = h.state().solver.latest();
     assert_eq!(snap.status, RunStatus::Finished);
-    let point = snap.daf_curve.first().copied().expect("a DAF point");
-    assert!(point.daf.is_finite() && point.daf > 0.9, "{point:?}");
+    let point = snap.daf_curve.first().cloned().expect("a DAF point");
+    assert!(
+        point.midspan().is_finite() && point.midspan() > 0.9,
+        "{point:?}"
+    );
 }
 
 #[test]

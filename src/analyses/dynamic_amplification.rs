@@ -93,7 +93,7 @@ pub fn quasi_static(
 
 /// The DAFs the paper reports, each on the largest value over the member where it is a
 /// field: max_t max_e |X| / max_pos max_e |X_st|.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Dafs {
     /// Girder U3 at X1/L = 0.5.
     #[serde(rename = "girder_u3_0.50")]

@@ -181,8 +181,16 @@ pub fn run(
 ) -> Result<PassageResult, Error> {
     let start = web_time::Instant::now();
     let linearised = settings.linearised;
-    let stepper = facts.stepper(&bridge, settings)?;
-    drive(bridge, facts, stepper, linearised, start, cancel)
+    let mut stepper = facts.stepper(&bridge, settings)?;
+    let diverged = step_to_end(stepper.as_mut(), cancel)?;
+    evaluate(
+        &bridge,
+        facts,
+        stepper.as_ref(),
+        linearised,
+        diverged,
+        start,
+    )
 }
 
 /// Steps a run to the end of its observation period; `Ok(Some(e))` where it diverged,
@@ -201,35 +209,50 @@ pub fn step_to_end(
             }
             .into());
         }
-        match transient.step() {
-            Ok(StepOutcome::Advanced { .. }) => {}
-            Ok(StepOutcome::Finished) => return Ok(None),
-            Err(e) => return Ok(Some(e)),
+        if let Advance::Ended(diverged) = advance(transient) {
+            return Ok(diverged);
         }
     }
 }
 
-/// Runs a prepared stepper to the end of its observation period and evaluates the passage
-/// (the quasi-static reference linear where `linearised`); `start` is when the passage's
-/// wall-clock time began.
-pub fn drive(
-    bridge: Arc<PrestressedBridge>,
+/// What one step of a run came to.
+#[derive(Debug)]
+pub enum Advance {
+    /// It took a step.
+    Stepped,
+    /// It has ended: at the end of its observation period (None), or diverged.
+    Ended(Option<SolverError>),
+}
+
+/// Advances a run by one step.
+pub fn advance(transient: &mut dyn Stepper) -> Advance {
+    match transient.step() {
+        Ok(StepOutcome::Advanced { .. }) => Advance::Stepped,
+        Ok(StepOutcome::Finished) => Advance::Ended(None),
+        Err(e) => Advance::Ended(Some(e)),
+    }
+}
+
+/// Evaluates a run that has ended (at the end of its observation period, or `diverged`):
+/// its quasi-static reference (linear where `linearised`), DAFs, distributions and
+/// spectral peaks; `start` is when the passage's wall-clock time began.
+pub fn evaluate(
+    bridge: &PrestressedBridge,
     facts: &ModalFacts,
-    mut transient: Box<dyn Stepper + Send>,
+    transient: &dyn Stepper,
     linearised: bool,
+    diverged: Option<SolverError>,
     start: web_time::Instant,
-    cancel: &dyn Fn() -> bool,
 ) -> Result<PassageResult, Error> {
-    let diverged = step_to_end(transient.as_mut(), cancel)?;
     let progress = transient.progress();
     let history = progress.record.history.to_vec();
     let (dafs, distributions, reference, peaks) = if diverged.is_none() {
         let times: Vec<f64> = history.iter().map(|s| s.time).collect();
-        let reference = transient.quasi_static(&bridge, &times, linearised)?;
+        let reference = transient.quasi_static(bridge, &times, linearised)?;
         let dead = &bridge.dead.hanger_forces;
         let dafs = dynamic_amplification::dafs(&history, &reference, dead);
         let distributions =
-            dynamic_amplification::distributions(&bridge, &history, &reference, dead);
+            dynamic_amplification::distributions(bridge, &history, &reference, dead);
         let acc: Vec<f64> = history.iter().map(|s| s.girder_a3_075).collect();
         let peaks = match spectrum::amplitude_spectrum(&acc, progress.record.dt) {
             Ok(s) => {

@@ -2,14 +2,15 @@
 //! variant of a scenario (its `--set` overrides); a sweep is many cases, run in parallel.
 
 use super::dynamic_amplification::Dafs;
-use super::passage::{self, ModalFacts, PassageResult, Peak};
+use super::passage::{self, Advance, ModalFacts, PassageResult, Peak};
 use super::prestressed::PrestressedBridge;
+use crate::error::SolverError;
 use crate::error::{Error, InputError};
 use crate::loads::MovingLoad;
 use crate::loads::axle_train::{Axle, AxleTrain};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
-use crate::solvers::transient::{self, Method, TransientSettings};
+use crate::solvers::transient::{self, Method, Stepper, TransientSettings};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -157,7 +158,6 @@ pub struct Row {
     pub wall_s: f64,
 }
 
-/// Runs one case with the scenario's strip.
 /// The grid A, A + STEP, … up to B (B included where the steps reach it within a tenth
 /// of a step), for the A:B:STEP ranges of the CLI and the app.
 pub fn grid(from: f64, to: f64, step: f64) -> Vec<f64> {
@@ -165,6 +165,7 @@ pub fn grid(from: f64, to: f64, step: f64) -> Vec<f64> {
     (0..=count).map(|i| from + step * i as f64).collect()
 }
 
+/// Runs one case with the scenario's strip.
 pub fn run_case(
     variant: &Variant,
     case: &Case,
@@ -181,105 +182,173 @@ pub fn run_case_with(
     axles: Option<&[Axle]>,
     cancel: &dyn Fn() -> bool,
 ) -> Result<(Row, PassageResult), Error> {
-    let scenario = &variant.bridge.scenario;
-    let (speed, theta) = variant.speed(case.speed)?;
-    let lp_ratio = case.lp_ratio.unwrap_or(scenario.load.lp_ratio);
-    if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
-        return Err(InputError::invalid(
-            "--lp-ratio",
-            lp_ratio,
-            "a number greater than 0 and at most 10",
-        )
-        .into());
+    let mut run = CaseRun::start(variant, case, axles)?;
+    if let Some(stepper) = run.stepper.as_mut() {
+        run.diverged = passage::step_to_end(stepper.as_mut(), cancel)?;
+        run.ended = true;
     }
-    let mut settings = TransientSettings::strip(
-        &variant.bridge,
-        case.model.terms(),
-        speed,
-        lp_ratio,
-        case.linearised,
-    );
-    if let Some(method) = case.method {
-        settings.method = method;
-    }
-    // The reduced model is of the linearised models: it implies a frozen tangent.
-    let linearised = case.linearised || settings.method == Method::Modal;
-    settings.linearised = linearised;
-    let mut lp_ratio = lp_ratio;
-    if let Some(axles) = axles {
-        let train = AxleTrain {
-            axles: axles.to_vec(),
-            speed,
-            eccentricity: scenario.load.eccentricity,
-            gravity: scenario.steel.gravity,
-            terms: case.model.terms(),
-        };
-        lp_ratio = train.length() / variant.bridge.model.span;
-        settings.load = MovingLoad::Axles(train);
-    }
-    let ga = transient::integrator(settings.rho_inf)?;
-    let method = settings.method;
-    // A strip with the centripetal term that covers the whole span: past the loaded
-    // bridge's stability limit no DAF is a design value, and none is computed.
-    let stability_limit = match &settings.load {
-        MovingLoad::Strip(strip) if strip.terms.centripetal => {
-            variant.facts.stability_limit(&variant.bridge, strip.mass)?
+    run.finish(variant)
+}
+
+/// A case under way: its passage is stepped by the caller (a sweep to the end, the
+/// visualiser's curves a frame's budget at a time), then evaluated into its row.
+pub struct CaseRun {
+    /// The row so far: everything but the passage's results.
+    row: Row,
+    /// The passage (None: not run, past the stability limit).
+    stepper: Option<Box<dyn Stepper + Send>>,
+    /// The stability limit it is past, m/s.
+    unstable: Option<f64>,
+    /// Whether the passage has ended.
+    ended: bool,
+    /// Why it stopped early.
+    diverged: Option<SolverError>,
+    start: web_time::Instant,
+}
+
+impl CaseRun {
+    /// Prepares a case: its settings, the stability check, the stepper at rest.
+    pub fn start(variant: &Variant, case: &Case, axles: Option<&[Axle]>) -> Result<Self, Error> {
+        let start = web_time::Instant::now();
+        let scenario = &variant.bridge.scenario;
+        let (speed, theta) = variant.speed(case.speed)?;
+        let lp_ratio = case.lp_ratio.unwrap_or(scenario.load.lp_ratio);
+        if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
+            return Err(InputError::invalid(
+                "--lp-ratio",
+                lp_ratio,
+                "a number greater than 0 and at most 10",
+            )
+            .into());
         }
-        _ => None,
-    };
-    let unstable = stability_limit
-        .filter(|&c| lp_ratio >= 1.0 && settings.load.speed() > c && axles.is_none());
-    let result = match unstable {
-        Some(_) => PassageResult::not_run(),
-        None => passage::run(
-            Arc::clone(&variant.bridge),
-            &variant.facts,
-            settings,
-            cancel,
-        )?,
-    };
-    let speed_scale = variant.bridge.properties.as_ref().map(|p| p.speed_scale);
-    let row = Row {
-        scenario: scenario.name.clone(),
-        sets: variant.sets.clone(),
-        model: case.model.name(),
-        theta,
-        speed_mps: speed,
-        kmh: speed * 3.6,
-        lp_ratio,
-        steps: result.steps,
-        dt_s: result.dt,
-        rho_inf: ga.rho_inf,
-        alpha_m: ga.alpha_m,
-        alpha_f: ga.alpha_f,
-        beta: ga.beta,
-        gamma: ga.gamma,
-        linearised,
-        method: method.name(),
-        modes: result.modes,
-        daf: result.dafs.clone().unwrap_or_default(),
-        alpha: variant.facts.alpha(speed, variant.bridge.model.span),
-        peak_frequencies_hz: result.peaks.iter().map(|p| p.frequency_hz).collect(),
-        peaks: result.peaks.clone(),
-        stability_limit_mps: stability_limit,
-        stability_limit_theta: stability_limit.zip(speed_scale).map(|(c, s)| c / s),
-        status: if unstable.is_some() {
-            "unstable"
-        } else if result.diverged.is_some() {
-            "diverged"
-        } else {
-            "ok"
-        },
-        message: match unstable {
-            Some(c) => Some(format!(
+        let mut settings = TransientSettings::strip(
+            &variant.bridge,
+            case.model.terms(),
+            speed,
+            lp_ratio,
+            case.linearised,
+        );
+        if let Some(method) = case.method {
+            settings.method = method;
+        }
+        // The reduced model is of the linearised models: it implies a frozen tangent.
+        let linearised = case.linearised || settings.method == Method::Modal;
+        settings.linearised = linearised;
+        let mut lp_ratio = lp_ratio;
+        if let Some(axles) = axles {
+            let train = AxleTrain {
+                axles: axles.to_vec(),
+                speed,
+                eccentricity: scenario.load.eccentricity,
+                gravity: scenario.steel.gravity,
+                terms: case.model.terms(),
+            };
+            lp_ratio = train.length() / variant.bridge.model.span;
+            settings.load = MovingLoad::Axles(train);
+        }
+        let ga = transient::integrator(settings.rho_inf)?;
+        let method = settings.method;
+        // A strip with the centripetal term that covers the whole span: past the loaded
+        // bridge's stability limit no DAF is a design value, and none is computed.
+        let stability_limit = match &settings.load {
+            MovingLoad::Strip(strip) if strip.terms.centripetal => {
+                variant.facts.stability_limit(&variant.bridge, strip.mass)?
+            }
+            _ => None,
+        };
+        let unstable = stability_limit
+            .filter(|&c| lp_ratio >= 1.0 && settings.load.speed() > c && axles.is_none());
+        let stepper = match unstable {
+            Some(_) => None,
+            None => Some(variant.facts.stepper(&variant.bridge, settings)?),
+        };
+        let speed_scale = variant.bridge.properties.as_ref().map(|p| p.speed_scale);
+        let row = Row {
+            scenario: scenario.name.clone(),
+            sets: variant.sets.clone(),
+            model: case.model.name(),
+            theta,
+            speed_mps: speed,
+            kmh: speed * 3.6,
+            lp_ratio,
+            steps: 0,
+            dt_s: 0.0,
+            rho_inf: ga.rho_inf,
+            alpha_m: ga.alpha_m,
+            alpha_f: ga.alpha_f,
+            beta: ga.beta,
+            gamma: ga.gamma,
+            linearised,
+            method: method.name(),
+            modes: None,
+            daf: Dafs::default(),
+            alpha: variant.facts.alpha(speed, variant.bridge.model.span),
+            peak_frequencies_hz: Vec::new(),
+            peaks: Vec::new(),
+            stability_limit_mps: stability_limit,
+            stability_limit_theta: stability_limit.zip(speed_scale).map(|(c, s)| c / s),
+            status: if unstable.is_some() { "unstable" } else { "ok" },
+            message: unstable.map(|c| format!(
                 "beyond the moving mass's stability limit with the whole span loaded, c = {c:.1} m/s{}: past it the centripetal term λc² leaves the loaded bridge no stable equilibrium, so no DAF is a design value (none computed)",
                 speed_scale.map_or(String::new(), |s| format!(" (ϑ = {:.3})", c / s))
             )),
-            None => result.diverged.as_ref().map(|e| e.to_string()),
-        },
-        wall_s: result.wall_s,
-    };
-    Ok((row, result))
+            wall_s: 0.0,
+        };
+        Ok(Self {
+            ended: stepper.is_none(),
+            row,
+            stepper,
+            unstable,
+            diverged: None,
+            start,
+        })
+    }
+
+    /// Advances the passage by one step; false once it has ended (or was never run).
+    pub fn step(&mut self) -> bool {
+        let Some(stepper) = self.stepper.as_mut().filter(|_| !self.ended) else {
+            return false;
+        };
+        match passage::advance(stepper.as_mut()) {
+            Advance::Stepped => true,
+            Advance::Ended(diverged) => {
+                self.diverged = diverged;
+                self.ended = true;
+                false
+            }
+        }
+    }
+
+    /// Evaluates the ended passage into the case's row and result (a passage not yet
+    /// ended is evaluated where it stands).
+    pub fn finish(self, variant: &Variant) -> Result<(Row, PassageResult), Error> {
+        let mut row = self.row;
+        let result = match self.stepper {
+            None => PassageResult::not_run(),
+            Some(stepper) => passage::evaluate(
+                &variant.bridge,
+                &variant.facts,
+                stepper.as_ref(),
+                row.linearised,
+                self.diverged,
+                self.start,
+            )?,
+        };
+        row.steps = result.steps;
+        row.dt_s = result.dt;
+        row.modes = result.modes;
+        row.daf = result.dafs.clone().unwrap_or_default();
+        row.peak_frequencies_hz = result.peaks.iter().map(|p| p.frequency_hz).collect();
+        row.peaks = result.peaks.clone();
+        if self.unstable.is_none()
+            && let Some(e) = &result.diverged
+        {
+            row.status = "diverged";
+            row.message = Some(e.to_string());
+        }
+        row.wall_s = result.wall_s;
+        Ok((row, result))
+    }
 }
 
 /// The CSV header of [`csv_line`].

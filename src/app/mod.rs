@@ -3,6 +3,7 @@
 //! runs on its own thread ([`solver`]); the UI only reads its snapshots and sends commands.
 
 pub mod code_check;
+pub mod curves;
 pub mod load_choice;
 pub mod model_choice;
 pub mod panels;
@@ -34,6 +35,9 @@ pub struct AppOptions {
     pub autoplay: bool,
     /// Deterministic mode for tests: animations use egui's (mocked) clock only.
     pub deterministic: bool,
+    /// Compute the DAF curves of every bridge and load in the background (off for the
+    /// UI tests' fixed states, where the curves' progress would change the picture).
+    pub curves: bool,
 }
 
 impl AppOptions {
@@ -44,6 +48,7 @@ impl AppOptions {
             settings: RunSettings::default(),
             autoplay: true,
             deterministic: false,
+            curves: true,
         })
     }
 }
@@ -217,21 +222,10 @@ impl TiedArchApp {
             options.scenario.clone(),
             options.settings.clone(),
             options.autoplay,
+            options.curves,
             Box::new(move || ctx.request_repaint()),
         )?;
         let b = &options.scenario.bridge;
-        let mut solver = solver;
-        if std::env::var_os("TIEDARCH_SWEEP_ON_START").is_some() {
-            // Measurement hook (docs/visualiser.md): a background sweep from the first frame.
-            solver.send(solver::Command::Sweep {
-                thetas: (1..=10).map(|k| 0.1 * f64::from(k)).collect(),
-                models: vec![
-                    model_choice::MassModel::Mfm,
-                    model_choice::MassModel::Sa,
-                    model_choice::MassModel::Nsa,
-                ],
-            });
-        }
         Ok(Self {
             solver,
             view: ViewState {

@@ -8,8 +8,28 @@ use super::solver::{Command, RunStatus, Snapshot};
 use crate::render::camera::ViewPreset;
 use crate::render::geometry::Quantity;
 use crate::scenario::{BUILTINS, Scenario, keys};
+use crate::solvers::transient::Integration;
 use eframe::egui;
 
+/// The integration choices of the panel: what each is and when to pick it.
+const INTEGRATIONS: [(Integration, &str, &str); 3] = [
+    (
+        Integration::Reduced,
+        "reduced",
+        "the prestressed modes the track line reaches, with the static correction: \
+         milliseconds a passage (the curves use it too)",
+    ),
+    (
+        Integration::Linearised,
+        "whole model",
+        "the whole model by sparse LU, tangent frozen at the prestressed state",
+    ),
+    (
+        Integration::Nonlinear,
+        "full tangent",
+        "the whole model with Newton on the full nonlinear tangent in every step (slow)",
+    ),
+];
 /// The bridge parameters offered in the panel: (key, label).
 pub const PARAMETERS: [(&str, &str); 10] = [
     ("bridge.eps_f", "εF = I2^A / I2^G"),
@@ -137,7 +157,7 @@ pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
         }
         if let Some(s) = snap.sweep {
             ui.separator();
-            ui.label(format!("sweep {}/{}", s.done, s.total));
+            ui.label(format!("curves {}/{}", s.done, s.total));
         }
     });
     ui.small(format!("passage: {}", snap.engine));
@@ -320,10 +340,13 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             ui.small(info.explanation);
         });
     }
-    ui.checkbox(
-        &mut settings.linearised,
-        "linearised tangent (fast; off: full tangent with Newton)",
-    );
+    ui.horizontal(|ui| {
+        ui.label("integration:");
+        for (integration, text, hover) in INTEGRATIONS {
+            ui.radio_value(&mut settings.integration, integration, text)
+                .on_hover_text(hover);
+        }
+    });
     app.set_settings(settings);
     ui.add_space(6.0);
     ui.heading("Bridge parameters");

@@ -1,17 +1,19 @@
 //! The live plots (egui_plot), all with axes, units and legends: the time history with
-//! its quasi-static reference and the running DAF, the DAF-versus-ϑ curve with a sweep
-//! button, the amplitude spectrum with the natural frequencies, and the mode viewer.
+//! its quasi-static reference and the running DAF, the DAF-versus-ϑ curves of the four
+//! mass models (computed in the background; a click on a point plays its passage), the
+//! amplitude spectrum with the natural frequencies, and the mode viewer.
 
+use super::curves;
 use super::load_choice::LoadChoice;
 use super::model_choice::{MassModel, colour32 as colour, label};
-use super::solver::{Command, History, Snapshot};
+use super::solver::{Command, DafPoint, History, Snapshot};
 use super::{PlotTab, Response, TiedArchApp};
 use crate::analyses::bridge_code::{self, Member};
 use crate::analyses::spectrum::amplitude_spectrum;
 use eframe::egui;
 use egui_plot::{
-    Axis, AxisHints, Corner, HLine, Legend, Line, LineStyle, Plot, PlotUi, Points, Span, VLine,
-    VPlacement, log_grid_spacer,
+    Axis, AxisHints, Corner, HLine, Legend, Line, LineStyle, Plot, PlotPoint, PlotUi, Points, Span,
+    VLine, VPlacement, log_grid_spacer,
 };
 
 /// Φ2's colour on every plot.
@@ -105,26 +107,43 @@ fn resonance_speeds(snap: &Snapshot, theta_max: f64) -> Vec<bridge_code::MarkedS
     bridge_code::resonance_speeds(&vertical, d, 0.0, theta_max * snap.speed_scale)
 }
 
-/// The DAF curve's ϑ range: 0 … 3 for the strip; for a train, up to 450 km/h.
+/// The top of the DAF curves' ϑ axis: the curves' last speed, or the current ϑ beyond it.
 fn theta_max(snap: &Snapshot) -> f64 {
-    if snap.settings.load == LoadChoice::Strip || snap.speed_scale <= 0.0 {
-        3.0
-    } else {
-        TRAIN_TOP_KMH / 3.6 / snap.speed_scale
-    }
+    let last = curve_thetas(snap).last().copied().unwrap_or(1.0);
+    last.max(snap.settings.theta)
 }
 
-/// The top of a train's speed range on the DAF curve, km/h.
-const TRAIN_TOP_KMH: f64 = 450.0;
+/// The curves' speeds of the snapshot's bridge and load (as the solver computes them).
+fn curve_thetas(snap: &Snapshot) -> Vec<f64> {
+    let (Some(bridge), Some(facts)) = (snap.bridge.as_ref(), snap.facts.as_ref()) else {
+        return Vec::new();
+    };
+    let scale = bridge.properties.as_ref().map(|p| p.speed_scale);
+    let per_alpha = 2.0 * facts.first_vertical_hz * bridge.model.span;
+    curves::thetas(&snap.settings.load, scale, per_alpha)
+}
 
-/// The sweep's speeds: ϑ = 0.1 … 1.0 for the strip; for a train, 100 … 420 km/h.
-fn sweep_thetas(snap: &Snapshot) -> Vec<f64> {
-    if snap.settings.load == LoadChoice::Strip || snap.speed_scale <= 0.0 {
-        (1..=10).map(|k| 0.1 * f64::from(k)).collect()
-    } else {
-        (0..10)
-            .map(|k| (100.0 + 320.0 * f64::from(k) / 9.0) / 3.6 / snap.speed_scale)
-            .collect()
+/// A curve point's DAF of the selected response.
+fn curve_daf(point: &DafPoint, r: Response) -> Option<f64> {
+    let d = &point.dafs;
+    match r {
+        Response::GirderMid => d.girder_u3_050,
+        Response::GirderThreeQuarter => d.girder_u3_075,
+        Response::Crown => d.arch_u3_crown,
+    }
+    .filter(|v| v.is_finite())
+}
+
+/// The DAF of `model`'s curve at `theta`, linear between its neighbouring points (None
+/// outside the curve or across a gap wider than two speeds).
+fn curve_at(points: &[[f64; 2]], theta: f64, gap: f64) -> Option<f64> {
+    let i = points.partition_point(|p| p[0] < theta);
+    match (i.checked_sub(1).map(|j| points[j]), points.get(i)) {
+        (_, Some(b)) if (b[0] - theta).abs() < 1e-9 => Some(b[1]),
+        (Some(a), Some(b)) if b[0] - a[0] <= gap => {
+            Some(a[1] + (b[1] - a[1]) * (theta - a[0]) / (b[0] - a[0]))
+        }
+        _ => None,
     }
 }
 
@@ -260,31 +279,66 @@ fn history_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
     });
 }
 
+/// How near a click must be to a curve's point to play it, px.
+const CLICK_RADIUS: f32 = 12.0;
+
+/// The point (model, θ) of `points` (with their screen positions) nearest `at`, within
+/// `radius` px.
+fn point_under(
+    points: impl Iterator<Item = (MassModel, f64, egui::Pos2)>,
+    at: egui::Pos2,
+    radius: f32,
+) -> Option<(MassModel, f64)> {
+    points
+        .map(|(m, theta, pos)| (pos.distance(at), m, theta))
+        .filter(|c| c.0 <= radius)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, m, theta)| (m, theta))
+}
+
 fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
-    ui.horizontal(|ui| {
-        let running = snap.sweep.is_some();
-        let strip = snap.settings.load == LoadChoice::Strip;
-        let text = if strip {
-            "Sweep θ (MFM, SA, NSA)".to_string()
-        } else {
-            format!("Sweep 100 … 420 km/h, {} (MFM, SA, NSA)", snap.settings.load.label())
+    let r = app.view.response;
+    let strip = snap.settings.load == LoadChoice::Strip;
+    let thetas = curve_thetas(snap);
+    let step = thetas
+        .get(1)
+        .zip(thetas.first())
+        .map_or(0.0, |(b, a)| b - a);
+    // The band past the stability limit applies where the strip covers the whole span.
+    let limit = snap.stability_limit_theta.filter(|_| {
+        strip
+            && snap
+                .bridge
+                .as_ref()
+                .is_some_and(|b| b.scenario.load.lp_ratio >= 1.0)
+    });
+    ui.horizontal_wrapped(|ui| {
+        let what = match (thetas.first(), thetas.last(), strip) {
+            (Some(a), Some(b), true) => format!("θ = {a:.2} … {b:.2}"),
+            (Some(a), Some(b), false) => format!(
+                "{:.0} … {:.0} km/h, {}",
+                a * snap.speed_scale * 3.6,
+                b * snap.speed_scale * 3.6,
+                snap.settings.load.label()
+            ),
+            _ => String::new(),
         };
-        if ui.add_enabled(!running, egui::Button::new(text)).clicked() {
-            app.solver.send(Command::Sweep {
-                thetas: sweep_thetas(snap),
-                models: vec![MassModel::Mfm, MassModel::Sa, MassModel::Nsa],
-            });
-        }
-        if strip {
-            ui.small("Whole passages at θ = 0.1 … 1.0; beyond θ ≈ 0.7 the moving-mass models diverge (λc² exceeds the critical compression) and leave no point.");
-        } else {
+        match (snap.sweep, snap.curves) {
+            (Some(s), _) => ui.label(format!(
+                "curves: {}/{} passages ({what}, reduced model)",
+                s.done, s.total
+            )),
+            (None, true) => ui.label(format!(
+                "curves of MFM, SA, NSA, NSA-C at {} speeds ({what}, reduced model)",
+                thetas.len()
+            )),
+            (None, false) => ui.label(format!("finished passages only ({what}: curves off)")),
+        };
+        ui.small("Click a point to play its passage.");
+        if let Some(l) = limit {
             ui.small(format!(
-                "Whole passages of the train's axles; θ = 1 is {:.0} km/h on eq. 13's scale.",
-                3.6 * snap.speed_scale
+                "Past θ = {l:.3} the whole span loaded has no stable equilibrium under the centripetal term: NSA and NSA-C are not run there (no design value)."
             ));
-        }
-        if let Some(s) = snap.sweep {
-            ui.label(format!("sweep running: {}/{} passages", s.done, s.total));
         }
     });
     // A second speed axis in km/h (ϑ is eq. 13's scale, far from train speeds).
@@ -298,51 +352,65 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 .formatter(move |mark, _| format!("{:.0}", mark.value * scale * 3.6)),
         );
     }
-    Plot::new("daf_curve")
+    let top = theta_max(snap);
+    let curve_of = |m: MassModel| -> Vec<[f64; 2]> {
+        snap.daf_curve
+            .iter()
+            .filter(|d| d.model == m)
+            .filter_map(|d| curve_daf(d, r).map(|v| [d.theta, v]))
+            .collect()
+    };
+    let shown = Plot::new("daf_curve")
         .legend(
             // Away from the points: a train's speeds fill the right, the strip's the left.
             Legend::default()
-                .position(if snap.settings.load == LoadChoice::Strip {
-                    Corner::RightTop
-                } else {
+                .position(if strip {
                     Corner::LeftTop
+                } else {
+                    Corner::RightTop
                 })
                 .text_style(egui::TextStyle::Small),
         )
         .custom_x_axes(axes)
-        .y_axis_label("DAF of girder U3 at 0.5 L [-]")
+        .y_axis_label(format!("DAF of {} [-]", r.label()))
         .include_x(0.0)
-        .include_x(theta_max(snap))
+        .include_x(top)
         .include_y(1.0)
         .show(ui, |p| {
+            if let Some(l) = limit {
+                p.span(
+                    Span::new(
+                        "past the stability limit (whole span loaded)",
+                        l..=top.max(l),
+                    )
+                    .axis(Axis::X)
+                    .fill(egui::Color32::from_rgba_unmultiplied(220, 60, 60, 30)),
+                );
+            }
             for m in MassModel::ALL {
-                let pts: Vec<[f64; 2]> = snap
-                    .daf_curve
-                    .iter()
-                    .filter(|d| d.model == m && d.daf.is_finite())
-                    .map(|d| [d.theta, d.daf])
-                    .collect();
+                let pts = curve_of(m);
                 if pts.is_empty() {
                     continue;
                 }
+                // One name for the line and its points: one legend entry.
                 p.line(Line::new(label(m), pts.clone()).color(colour(m)));
+                p.points(Points::new(label(m), pts).color(colour(m)).radius(2.5));
+            }
+            // The current passage: a line at its θ and a marker on its model's curve.
+            let theta = snap.settings.theta;
+            let current = format!("current θ = {theta:.3}");
+            p.vline(VLine::new(current.clone(), theta).color(egui::Color32::YELLOW));
+            if let Some(v) = curve_at(&curve_of(snap.settings.model), theta, 2.5 * step) {
                 p.points(
-                    Points::new(format!("{} runs", label(m)), pts)
-                        .color(colour(m))
-                        .radius(3.0),
+                    Points::new(current, vec![[theta, v]])
+                        .color(egui::Color32::YELLOW)
+                        .radius(6.0),
                 );
             }
-            p.vline(
-                VLine::new(
-                    format!("current θ = {:.2}", snap.settings.theta),
-                    snap.settings.theta,
-                )
-                .color(egui::Color32::YELLOW),
-            );
-            phi_lines(p, snap, Member::Girder);
-            real_train_curve(p, snap, theta_max(snap));
+            phi_lines(p, snap, member_of(r));
+            real_train_curve(p, snap, top);
             // One legend entry for every marker (the same name groups them).
-            let marks = resonance_speeds(snap, theta_max(snap));
+            let marks = resonance_speeds(snap, top);
             let name = format!(
                 "resonance v = n·D/i, n1 and n2 ({}, D = {:.0} m)",
                 snap.settings.load.label(),
@@ -355,7 +423,27 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                         .style(LineStyle::dashed_loose()),
                 );
             }
+            // The point under a click.
+            let clicked = p.response().clicked();
+            let at = p.response().interact_pointer_pos().filter(|_| clicked)?;
+            let on_screen = snap.daf_curve.iter().filter_map(|d| {
+                let v = curve_daf(d, r)?;
+                Some((
+                    d.model,
+                    d.theta,
+                    p.screen_from_plot(PlotPoint::new(d.theta, v)),
+                ))
+            });
+            point_under(on_screen, at, CLICK_RADIUS)
         });
+    if let Some((model, theta)) = shown.inner {
+        let mut settings = app.settings.clone();
+        settings.model = model;
+        settings.terms = model.terms();
+        settings.theta = theta;
+        app.set_settings(settings);
+        app.solver.send(Command::Play);
+    }
 }
 
 /// Annex C's real-train factor 1 + φ' + φ''/2 of the girder against ϑ (n0 the first
@@ -499,4 +587,33 @@ fn modes_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 }
             });
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_marker_interpolates_between_neighbours_and_not_across_a_gap() {
+        let pts = [[0.1, 1.0], [0.2, 2.0], [0.6, 3.0]];
+        assert_eq!(curve_at(&pts, 0.15, 0.25), Some(1.5));
+        assert_eq!(curve_at(&pts, 0.2, 0.25), Some(2.0));
+        // 0.2 … 0.6 is wider than the gap allowed: no marker there.
+        assert_eq!(curve_at(&pts, 0.4, 0.25), None);
+        assert_eq!(curve_at(&pts, 0.05, 0.25), None);
+        assert_eq!(curve_at(&pts, 0.7, 0.25), None);
+    }
+
+    #[test]
+    fn a_click_takes_the_nearest_point_within_the_radius() {
+        let pts = [
+            (MassModel::Mfm, 0.1, egui::pos2(100.0, 100.0)),
+            (MassModel::Sa, 0.1, egui::pos2(100.0, 108.0)),
+            (MassModel::Nsa, 0.2, egui::pos2(200.0, 100.0)),
+        ];
+        let under = |x, y| point_under(pts.into_iter(), egui::pos2(x, y), CLICK_RADIUS);
+        assert_eq!(under(101.0, 106.0), Some((MassModel::Sa, 0.1)));
+        assert_eq!(under(99.0, 101.0), Some((MassModel::Mfm, 0.1)));
+        assert_eq!(under(150.0, 100.0), None);
+    }
 }

@@ -8,6 +8,7 @@ use crate::render::geometry::{MemberField, Quantity, RibbonVertex};
 use crate::render::offscreen;
 use crate::render::scene::{self, Colouring, SceneInput, Strip};
 use crate::scenario::Scenario;
+use crate::solvers::transient::Integration;
 
 /// What to render.
 #[derive(Debug, Clone)]
@@ -26,6 +27,8 @@ pub struct SnapshotRequest {
     pub height: u32,
     /// Displacement exaggeration.
     pub exaggeration: f64,
+    /// How the passage is integrated.
+    pub integration: Integration,
     /// Colouring quantity.
     pub quantity: Quantity,
     /// View.
@@ -71,7 +74,7 @@ pub fn render(request: &SnapshotRequest) -> Result<image::RgbaImage, String> {
         model: request.model,
         terms: request.model.terms(),
         theta: request.theta,
-        linearised: true,
+        integration: request.integration,
         load: crate::app::load_choice::LoadChoice::Strip,
     };
     let snap = solver::run_headless(request.scenario.clone(), settings, request.until)?;

@@ -9,23 +9,27 @@
 //! frame with a small time budget and a step cap (the cap matters under a browser's
 //! virtual time, where the clock does not advance inside a frame).
 //!
-//! The run it drives is the strip's passage at the chosen speed: the generalized-α
-//! transient (`tiedarch::solvers::transient`), on the tangent frozen at the prestressed
-//! state by default (one linear solve per step) or with the full tangent. The DAFs are
-//! taken against the quasi-static passage of the same strip on the same times, computed
-//! once per run.
+//! The run it drives is the load's passage at the chosen speed, on the chosen
+//! [`Integration`]: the reduced model by default (`tiedarch::solvers::reduced`), or the
+//! whole model with the tangent frozen at the prestressed state or with the full tangent
+//! (`tiedarch::solvers::transient`), all behind the same [`Stepper`]. The DAFs are taken
+//! against the quasi-static passage of the same load on the same times, computed once per
+//! run. Beside it, the DAF-versus-ϑ curves of the four mass models are computed in the
+//! background ([`super::curves`]) whenever the bridge or the load changes.
 
+use super::curves::{self, Curves};
 use super::load_choice::LoadChoice;
-use crate::analyses::dynamic_amplification::quasi_static;
+use crate::analyses::dynamic_amplification::{self, Dafs};
 use crate::analyses::modal::Mode;
 use crate::analyses::passage::ModalFacts;
 use crate::analyses::prestressed::PrestressedBridge;
 use crate::analyses::responses::Sample;
+use crate::analyses::sweep::Variant;
 use crate::error::{Error, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::{InertialForce, MassModel, Terms};
 use crate::scenario::Scenario;
-use crate::solvers::transient::{StepOutcome, Transient, TransientSettings};
+use crate::solvers::transient::{Integration, State, StepOutcome, Stepper, TransientSettings};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
@@ -38,8 +42,9 @@ use web_time::Instant;
 /// about 5 s, so it is shown at a quarter of real time.
 pub const DEFAULT_PLAYBACK_RATE: f64 = 0.25;
 
-/// ϑ at start: near the fundamental's resonance (α ≈ 0.6). With eq. 13's speed scale the
-/// moving-mass models become unstable beyond ϑ ≈ 0.7 (λc² exceeds the critical compression).
+/// ϑ at start: near the fundamental's resonance (α ≈ 0.6). With eq. 13's speed scale and
+/// the whole span loaded, the models with the centripetal term lose stability near
+/// ϑ ≈ 0.55 on paper-300 (λc² exceeds what the loaded bridge can take).
 pub const DEFAULT_THETA: f64 = 0.38;
 
 /// Number of modes computed for the mode viewer and the spectrum lines.
@@ -54,8 +59,9 @@ pub struct RunSettings {
     pub terms: Terms,
     /// Speed parameter ϑ (paper eq. 13).
     pub theta: f64,
-    /// Freeze the tangent at the prestressed state (fast); false: the full tangent.
-    pub linearised: bool,
+    /// How the passage is integrated (the reduced model by default; the whole model with
+    /// the frozen or the full tangent).
+    pub integration: Integration,
     /// The moving load: the scenario's strip or a code train.
     pub load: LoadChoice,
 }
@@ -66,7 +72,7 @@ impl Default for RunSettings {
             model: MassModel::Nsa,
             terms: MassModel::Nsa.terms(),
             theta: DEFAULT_THETA,
-            linearised: true,
+            integration: Integration::Reduced,
             load: LoadChoice::Strip,
         }
     }
@@ -100,14 +106,6 @@ pub enum Command {
     /// Run the other mass models beside the chosen one at the same speed, in lockstep (the
     /// teaching comparison); restarts from the dead-load state.
     Compare(bool),
-    /// Run whole passages at these ϑ for these models in the background, filling the DAF
-    /// curve.
-    Sweep {
-        /// Speeds.
-        thetas: Vec<f64>,
-        /// Models.
-        models: Vec<MassModel>,
-    },
     /// Stop the thread.
     Shutdown,
 }
@@ -188,18 +186,25 @@ impl History {
     }
 }
 
-/// A point of the DAF-versus-ϑ curve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A point of the DAF-versus-ϑ curves: one whole passage.
+#[derive(Debug, Clone, PartialEq)]
 pub struct DafPoint {
     /// Mass model.
     pub model: MassModel,
     /// ϑ.
     pub theta: f64,
-    /// DAF of the girder's midspan deflection: max |U3| dynamic / max |U3| quasi-static.
-    pub daf: f64,
+    /// Its DAFs (max dynamic over max quasi-static of each response).
+    pub dafs: Dafs,
 }
 
-/// Progress of a sweep.
+impl DafPoint {
+    /// The DAF of the girder's midspan deflection (NaN where it has none).
+    pub fn midspan(&self) -> f64 {
+        self.dafs.girder_u3_050.unwrap_or(f64::NAN)
+    }
+}
+
+/// Progress of the curves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepProgress {
     /// Runs done.
@@ -230,7 +235,7 @@ pub struct Snapshot {
     /// Status.
     pub status: RunStatus,
     /// Which analysis drives the passage, in words.
-    pub engine: &'static str,
+    pub engine: String,
     /// Time, s.
     pub time: f64,
     /// Time at which the run ends, s.
@@ -255,10 +260,16 @@ pub struct Snapshot {
     pub reference: Arc<History>,
     /// The running DAF of each hanger's force increment.
     pub hanger_daf: Arc<Vec<f64>>,
-    /// The DAF-versus-ϑ points of finished runs.
+    /// The DAF-versus-ϑ points: the curves' passages and the finished runs'.
     pub daf_curve: Arc<Vec<DafPoint>>,
-    /// A sweep in progress.
+    /// The curves' progress while they are computed.
     pub sweep: Option<SweepProgress>,
+    /// Whether the DAF curves are computed in the background (else the curve holds the
+    /// finished runs' points only).
+    pub curves: bool,
+    /// The moving mass's stability limit with the whole span loaded by the scenario's
+    /// strip, as ϑ (where the bridge has one).
+    pub stability_limit_theta: Option<f64>,
     /// Solver steps per wall-clock second, measured over the last publication interval.
     pub steps_per_second: f64,
     /// Playback rate, simulated s per wall s.
@@ -283,7 +294,7 @@ impl Snapshot {
             speed_mps: 0.0,
             speed_scale: 0.0,
             status: RunStatus::Building,
-            engine: ENGINE,
+            engine: String::new(),
             time: 0.0,
             end_time: 0.0,
             dt: 0.0,
@@ -298,6 +309,8 @@ impl Snapshot {
             hanger_daf: Arc::new(Vec::new()),
             daf_curve: Arc::new(Vec::new()),
             sweep: None,
+            curves: false,
+            stability_limit_theta: None,
             steps_per_second: 0.0,
             playback_rate: DEFAULT_PLAYBACK_RATE,
             inertial: Arc::new(Vec::new()),
@@ -307,8 +320,18 @@ impl Snapshot {
     }
 }
 
-const ENGINE: &str = "generalized-α transient, linearised tangent";
-const ENGINE_FULL: &str = "generalized-α transient, full tangent";
+/// The words for the analysis that drives a passage (`modes`: the reduced model's).
+fn engine(integration: Integration, modes: Option<usize>) -> String {
+    match (integration, modes) {
+        (Integration::Reduced, Some(r)) => format!(
+            "generalized-α on the reduced model: {r} prestressed modes with the static correction"
+        ),
+        (Integration::Nonlinear, _) => {
+            "generalized-α on the whole model, full tangent (Newton)".into()
+        }
+        _ => "generalized-α on the whole model, tangent frozen at the prestressed state".into(),
+    }
+}
 
 /// How much work one [`Worker::round`] may do before it publishes and returns.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -366,13 +389,16 @@ impl std::fmt::Debug for SolverHandle {
 }
 
 impl SolverHandle {
-    /// Starts the solver on `scenario`: natively on the named thread `tiedarch-solver`, on
-    /// wasm in the UI's frames ([`Self::in_frame`] with [`Budget::FRAME`]). `wake` is
-    /// called after every publication. `autoplay` starts the passage at once.
+    /// Starts the solver on `scenario`: natively on the named thread `tiedarch-solver`
+    /// (the DAF curves on threads of their own), on wasm in the UI's frames
+    /// ([`Self::in_frame`] with [`Budget::FRAME`]). `wake` is called after every
+    /// publication. `autoplay` starts the passage at once; `curves` computes the DAF
+    /// curves of every bridge and load.
     pub fn spawn(
         scenario: Scenario,
         settings: RunSettings,
         autoplay: bool,
+        curves: bool,
         wake: Box<dyn Fn() + Send>,
     ) -> std::io::Result<Self> {
         #[cfg(target_arch = "wasm32")]
@@ -381,6 +407,7 @@ impl SolverHandle {
                 scenario,
                 settings,
                 autoplay,
+                curves,
                 wake,
                 Budget::FRAME,
             ))
@@ -393,7 +420,12 @@ impl SolverHandle {
             let thread = std::thread::Builder::new()
                 .name("tiedarch-solver".into())
                 .spawn(move || {
-                    let mut worker = Worker::new(shared, wake, settings);
+                    let driver = if curves {
+                        CurveDriver::Threads
+                    } else {
+                        CurveDriver::Off
+                    };
+                    let mut worker = Worker::new(shared, wake, settings, driver);
                     worker.start(scenario, autoplay);
                     worker.serve(rx);
                 })?;
@@ -410,16 +442,23 @@ impl SolverHandle {
 
     /// A solver driven by the caller's frames: nothing happens until [`Self::pump`]; the
     /// first pump only publishes the "building" state (so a first frame can be drawn), the
-    /// second builds the bridge.
+    /// second builds the bridge. The DAF curves (where `curves`) are stepped in the same
+    /// rounds, after the passage.
     pub fn in_frame(
         scenario: Scenario,
         settings: RunSettings,
         autoplay: bool,
+        curves: bool,
         wake: Box<dyn Fn() + Send>,
         budget: Budget,
     ) -> Self {
         let latest = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
-        let worker = Worker::new(Arc::clone(&latest), wake, settings);
+        let driver = if curves {
+            CurveDriver::Rounds
+        } else {
+            CurveDriver::Off
+        };
+        let worker = Worker::new(Arc::clone(&latest), wake, settings, driver);
         let mut queue = vec![Command::LoadScenario(Box::new(scenario))];
         if autoplay {
             queue.push(Command::Play);
@@ -527,15 +566,18 @@ impl Drop for SolverHandle {
     }
 }
 
-/// A passage of the strip over the bridge: the generalized-α transient, advanced one step
-/// at a time, with its quasi-static reference computed once at the start.
+/// A passage of the load over the bridge on the chosen integration, advanced one step at
+/// a time and recorded at every step, with its quasi-static reference computed once at the
+/// start.
 struct Passage {
     bridge: Arc<PrestressedBridge>,
-    transient: Transient,
+    stepper: Box<dyn Stepper + Send>,
     speed: f64,
     strip_length: f64,
     coach_length: Option<f64>,
     history: History,
+    /// The reference's samples (the run's DAFs at its end) and as a history (the plots).
+    reference_samples: Vec<Sample>,
     reference: Arc<History>,
     hanger_dn_max: Vec<f64>,
     hanger_ref_max: Vec<f64>,
@@ -568,37 +610,34 @@ impl Passage {
         let s = &bridge.scenario;
         let scale = bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
         let speed = (settings.theta * scale).max(1e-3);
-        let (ts, strip_length, coach_length) = match settings.load.train(&bridge)? {
+        let linearised = settings.integration.linearised();
+        let (mut ts, strip_length, coach_length) = match settings.load.train(&bridge)? {
             None => (
                 TransientSettings::strip(
                     &bridge,
                     settings.terms,
                     speed,
                     s.load.lp_ratio,
-                    settings.linearised,
+                    linearised,
                 ),
                 s.load.lp_ratio * bridge.model.span,
                 None,
             ),
             Some(train) => (
-                TransientSettings::train(
-                    &bridge,
-                    &train,
-                    settings.terms,
-                    speed,
-                    settings.linearised,
-                ),
+                TransientSettings::train(&bridge, &train, settings.terms, speed, linearised),
                 train.length(),
                 train.coach_length,
             ),
         };
-        let load = ts.load.clone();
-        let transient = Transient::new(Arc::clone(&bridge), ts, facts.rule)?;
-        // The reference on the transient's own time grid, once per run.
-        let (dt, end) = (transient.dt(), transient.end_time());
+        ts.method = settings.integration.method();
+        let mut stepper = facts.stepper(&bridge, ts)?;
+        stepper.record_every_step();
+        // The reference on the run's own time grid, once per run.
+        let record = stepper.progress().record;
+        let (dt, end) = (record.dt, record.end_time);
         let n = (end / dt - 1e-9).ceil().max(0.0) as usize;
         let times: Vec<f64> = (0..=n).map(|k| (k as f64 * dt).min(end)).collect();
-        let reference = quasi_static(&bridge, &load, &times, true)?;
+        let reference = stepper.quasi_static(&bridge, &times, true)?;
         let dead = &bridge.dead.hanger_forces;
         let mut hanger_ref_max = vec![0.0f64; dead.len()];
         for sample in &reference {
@@ -606,22 +645,23 @@ impl Passage {
                 *m = m.max((n - d).abs());
             }
         }
-        let history = history_of(transient.history());
+        let history = history_of(&record.history);
         Ok(Self {
             hanger_dn_max: vec![0.0; dead.len()],
             hanger_ref_max,
             reference: Arc::new(history_of(&reference)),
+            reference_samples: reference,
             history,
             speed,
             strip_length,
             coach_length,
-            transient,
+            stepper,
             bridge,
         })
     }
 
     fn time(&self) -> f64 {
-        self.transient.time()
+        self.stepper.progress().record.time
     }
 
     /// The time a failed step reports (the time reached when it names none).
@@ -633,19 +673,25 @@ impl Passage {
     }
 
     fn dt(&self) -> f64 {
-        self.transient.dt()
+        self.stepper.progress().record.dt
     }
 
     fn end_time(&self) -> f64 {
-        self.transient.end_time()
+        self.stepper.progress().record.end_time
+    }
+
+    /// X1 of the load's front now, m.
+    fn front(&self) -> f64 {
+        let record = self.stepper.progress().record;
+        record.settings.load.front(record.time)
     }
 
     /// One step; false once the observation period is over.
     fn step(&mut self) -> Result<bool, SolverError> {
-        match self.transient.step()? {
+        match self.stepper.step()? {
             StepOutcome::Finished => Ok(false),
             StepOutcome::Advanced { .. } => {
-                if let Some(s) = self.transient.history().last() {
+                if let Some(s) = self.stepper.progress().record.history.last() {
                     push_sample(&mut self.history, s);
                     let dead = &self.bridge.dead.hanger_forces;
                     for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
@@ -661,32 +707,40 @@ impl Passage {
     }
 
     fn finished(&self) -> bool {
-        self.transient.is_finished()
+        self.stepper.progress().record.is_finished()
     }
 
-    /// The strip's inertial force along its loaded part now (40 points).
-    fn inertial_forces(&self) -> Vec<InertialForce> {
-        let t = &self.transient;
-        match t.load() {
+    /// The DAFs of the run so far against its reference.
+    fn dafs(&self) -> Dafs {
+        let history = &self.stepper.progress().record.history;
+        let reference = &self.reference_samples[..history.len().min(self.reference_samples.len())];
+        dynamic_amplification::dafs(history, reference, &self.bridge.dead.hanger_forces)
+    }
+
+    /// The strip's inertial force along its loaded part in `state` (40 points).
+    fn inertial_forces(&self, state: &State) -> Vec<InertialForce> {
+        let record = self.stepper.progress().record;
+        match &record.settings.load {
             MovingLoad::Strip(strip) => strip.inertial_forces(
                 &self.bridge.model,
-                [t.displacement(), t.velocity(), t.acceleration()],
-                t.time(),
+                [&state.displacement, &state.velocity, &state.acceleration],
+                record.time,
                 40,
             ),
             MovingLoad::Axles(_) => Vec::new(),
         }
     }
 
-    /// Axial forces in the total state, and the hangers' running DAFs.
-    fn forces(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    /// Axial forces in the total state of live displacement `u`, and the hangers' running
+    /// DAFs.
+    fn forces(&self, u: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let b = &self.bridge;
         let total: Vec<f64> = b
             .dead
             .solution
             .q
             .iter()
-            .zip(self.transient.displacement())
+            .zip(u)
             .map(|(d, q)| d + q)
             .collect();
         let state = b.assembler.state(&b.model, &total, &b.dead.prestress);
@@ -749,11 +803,22 @@ impl Companion {
     fn track(&self) -> ComparisonTrack {
         ComparisonTrack {
             model: self.model,
-            displacement: Arc::new(self.passage.transient.displacement().to_vec()),
+            displacement: Arc::new(self.passage.stepper.state().displacement),
             history: Arc::new(self.passage.history.clone()),
             diverged: self.diverged.clone(),
         }
     }
+}
+
+/// Who computes the DAF curves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CurveDriver {
+    /// Nobody (the headless snapshot).
+    Off,
+    /// Threads of their own (the native solver thread's curves).
+    Threads,
+    /// The worker's rounds (the in-frame driver's).
+    Rounds,
 }
 
 /// The solver's state and its work: owned by the thread natively, by the in-frame driver
@@ -773,10 +838,11 @@ struct Worker {
     rate: f64,
     steps_since_publish: usize,
     last_publish: Instant,
-    sweep: Vec<(MassModel, f64)>,
-    sweep_total: usize,
-    /// The sweep's passage in progress, stepped like the interactive one.
-    sweep_run: Option<(MassModel, f64, Passage)>,
+    /// The DAF curves of the current bridge and load, while they are computed.
+    curves: Option<Curves>,
+    curve_driver: CurveDriver,
+    /// The curves' points so far (the finished runs' are added to these).
+    curve_points: Vec<DafPoint>,
     /// Playback clock: wall time of the last round while playing.
     clock: Instant,
     /// Simulated time owed to the playback, s.
@@ -788,6 +854,7 @@ impl Worker {
         shared: Arc<Mutex<Arc<Snapshot>>>,
         wake: Box<dyn Fn() + Send>,
         settings: RunSettings,
+        curve_driver: CurveDriver,
     ) -> Self {
         Self {
             shared,
@@ -804,9 +871,9 @@ impl Worker {
             rate: DEFAULT_PLAYBACK_RATE,
             steps_since_publish: 0,
             last_publish: Instant::now(),
-            sweep: Vec::new(),
-            sweep_total: 0,
-            sweep_run: None,
+            curves: None,
+            curve_driver,
+            curve_points: Vec::new(),
             clock: Instant::now(),
             sim_debt: 0.0,
         }
@@ -835,12 +902,19 @@ impl Worker {
                 self.snapshot.bridge = Some(Arc::clone(&bridge));
                 self.snapshot.modes =
                     Arc::new(facts.modes.iter().take(MODE_COUNT).cloned().collect());
+                let scale = bridge.properties.as_ref().map(|p| p.speed_scale);
+                let lambda = bridge.scenario.load.p / bridge.scenario.steel.gravity;
+                self.snapshot.stability_limit_theta = facts
+                    .stability_limit(&bridge, lambda)
+                    .ok()
+                    .flatten()
+                    .map(|c| c / scale.unwrap_or(1.0));
                 let facts = Arc::new(facts);
                 self.snapshot.facts = Some(Arc::clone(&facts));
                 self.facts = Some(facts);
                 self.snapshot.bridge_generation += 1;
-                self.snapshot.daf_curve = Arc::new(Vec::new());
                 self.scenario = Some(scenario);
+                self.restart_curves();
                 self.restart();
             }
             Err(e) => {
@@ -850,17 +924,45 @@ impl Worker {
         }
     }
 
+    /// Drops the curves of the previous bridge or load and starts those of the current
+    /// ones.
+    fn restart_curves(&mut self) {
+        self.curves = None;
+        self.curve_points.clear();
+        self.snapshot.daf_curve = Arc::new(Vec::new());
+        let (Some(bridge), Some(facts)) = (self.snapshot.bridge.clone(), self.facts.as_ref())
+        else {
+            return;
+        };
+        if self.curve_driver == CurveDriver::Off {
+            return;
+        }
+        let Ok(train) = self.settings.load.train(&bridge) else {
+            return;
+        };
+        let scale = bridge.properties.as_ref().map(|p| p.speed_scale);
+        let per_alpha = 2.0 * facts.first_vertical_hz * bridge.model.span;
+        let thetas = curves::thetas(&self.settings.load, scale, per_alpha);
+        let variant = Variant {
+            sets: Vec::new(),
+            bridge,
+            facts: ModalFacts::clone(facts),
+        };
+        self.curves = Some(Curves::start(
+            variant,
+            train.map(|t| t.axles),
+            &thetas,
+            scale.unwrap_or(1.0),
+            self.curve_driver == CurveDriver::Threads,
+        ));
+    }
+
     fn restart(&mut self) {
         let Some(bridge) = self.snapshot.bridge.clone() else {
             return;
         };
         let Some(facts) = self.facts.as_ref() else {
             return;
-        };
-        self.snapshot.engine = if self.settings.linearised {
-            ENGINE
-        } else {
-            ENGINE_FULL
         };
         self.companions = if self.compare {
             Companion::all_beside(&bridge, facts, &self.settings)
@@ -869,7 +971,9 @@ impl Worker {
         };
         match Passage::new(bridge, facts, &self.settings) {
             Ok(run) => {
-                let (beam_axial, cable_axial, daf) = run.forces();
+                self.snapshot.engine =
+                    engine(self.settings.integration, run.stepper.progress().modes);
+                let (beam_axial, cable_axial, daf) = run.forces(&run.stepper.state().displacement);
                 self.snapshot.beam_axial = Arc::new(beam_axial);
                 self.snapshot.cable_axial = Arc::new(cable_axial);
                 self.snapshot.hanger_daf = Arc::new(daf);
@@ -907,10 +1011,11 @@ impl Worker {
                 }
             }
             Command::SetRun(settings) => {
-                if settings.load != self.settings.load {
-                    self.snapshot.daf_curve = Arc::new(Vec::new());
-                }
+                let new_load = settings.load != self.settings.load;
                 self.settings = settings;
+                if new_load {
+                    self.restart_curves();
+                }
                 self.restart();
             }
             Command::Play => {
@@ -942,34 +1047,34 @@ impl Worker {
                     self.playing = keep && self.run.is_some();
                 }
             }
-            Command::Sweep { thetas, models } => {
-                self.sweep = models
-                    .iter()
-                    .flat_map(|&m| thetas.iter().map(move |&t| (m, t)))
-                    .collect();
-                self.sweep_total = self.sweep.len();
-                self.sweep.reverse();
-                self.sweep_run = None;
-            }
             Command::Shutdown => return false,
         }
         true
     }
 
-    /// Whether there is work to do without a new command.
+    /// Whether the curves are still being computed.
+    fn curves_running(&self) -> bool {
+        self.curves.as_ref().is_some_and(|c| c.progress().is_some())
+    }
+
+    /// Whether there is work to do without a new command (the thread's curves work on
+    /// their own).
     fn busy(&self) -> bool {
-        self.playing || self.pending_steps > 0 || !self.sweep.is_empty() || self.sweep_run.is_some()
+        self.playing
+            || self.pending_steps > 0
+            || (self.curve_driver == CurveDriver::Rounds && self.curves_running())
     }
 
     /// One round of both drivers: handle `commands` in order, then do the work that is due
-    /// within `budget` (requested steps, else playback in scaled real time, else the
-    /// sweep). Returns None after `Shutdown`, else whether anything changed (the caller
-    /// then publishes).
+    /// within `budget` (requested steps, else playback in scaled real time), then take the
+    /// curves' new points (in-frame: step them in what is left of the budget). Returns
+    /// None after `Shutdown`, else whether anything changed (the caller then publishes).
     fn round(
         &mut self,
         commands: impl IntoIterator<Item = Command>,
         budget: Budget,
     ) -> Option<bool> {
+        let started = Instant::now();
         let mut changed = false;
         for c in commands {
             if !self.handle(c) {
@@ -991,7 +1096,6 @@ impl Worker {
             self.sim_debt += now.duration_since(self.clock).as_secs_f64() * self.rate;
             self.clock = now;
             let dt = self.run.as_ref().map_or(1.0, Passage::dt);
-            let started = Instant::now();
             let mut n = 0;
             while self.sim_debt >= dt && started.elapsed() < budget.time && n < budget.max_steps {
                 self.advance(1);
@@ -1003,15 +1107,24 @@ impl Worker {
             }
             changed |= n > 0;
             self.sim_debt = self.sim_debt.min(10.0 * dt);
-        } else if !self.sweep.is_empty() || self.sweep_run.is_some() {
-            self.sweep_some(budget);
-            changed = true;
+        }
+        if let Some(curves) = self.curves.as_mut() {
+            let left = budget.time.saturating_sub(started.elapsed());
+            let (ended, steps) = curves.poll(&mut self.curve_points, left, budget.max_steps);
+            self.steps_since_publish += steps;
+            changed |= steps > 0;
+            if ended {
+                self.curve_points
+                    .sort_by(|a, b| a.theta.total_cmp(&b.theta));
+                self.snapshot.daf_curve = Arc::new(self.curve_points.clone());
+                changed = true;
+            }
         }
         Some(changed)
     }
 
-    /// The thread's loop: wait for commands while idle, take all that are queued, run a
-    /// round, publish.
+    /// The thread's loop: wait for commands while idle (briefly while the curves come in),
+    /// take all that are queued, run a round, publish.
     #[cfg(not(target_arch = "wasm32"))]
     fn serve(&mut self, rx: Receiver<Command>) {
         loop {
@@ -1021,7 +1134,8 @@ impl Worker {
                     mpsc::TryRecvError::Disconnected => RecvTimeoutError::Disconnected,
                 })
             } else {
-                rx.recv_timeout(Duration::from_millis(100))
+                let wait = if self.curves_running() { 5 } else { 100 };
+                rx.recv_timeout(Duration::from_millis(wait))
             };
             let commands: Vec<Command> = match first {
                 Ok(c) => std::iter::once(c).chain(rx.try_iter()).collect(),
@@ -1081,70 +1195,30 @@ impl Worker {
         }
     }
 
-    /// Adds the finished run's point to the DAF curve.
+    /// Adds the finished run's point to the DAF curves (a preset's terms only: a curve is
+    /// a preset's).
     fn finish_run(&mut self) {
-        if let Some(run) = &self.run {
-            let daf = daf_of(&run.history, &run.reference);
-            self.push_point(self.settings.model, self.settings.theta, daf);
-        }
-    }
-
-    fn push_point(&mut self, model: MassModel, theta: f64, daf: f64) {
-        if !daf.is_finite() {
-            return;
-        }
-        let mut curve = (*self.snapshot.daf_curve).clone();
-        curve.retain(|p| !(p.model == model && (p.theta - theta).abs() < 1e-9));
-        curve.push(DafPoint { model, theta, daf });
-        curve.sort_by(|a, b| a.theta.total_cmp(&b.theta));
-        self.snapshot.daf_curve = Arc::new(curve);
-    }
-
-    /// Advances the sweep within `budget`: starts its next passage if none is running,
-    /// steps it like the interactive one, and adds its point to the DAF curve when it ends
-    /// (a diverged or rejected passage leaves no point).
-    fn sweep_some(&mut self, budget: Budget) {
-        if self.sweep_run.is_none() {
-            let Some((model, theta)) = self.sweep.pop() else {
-                return;
-            };
-            let (Some(bridge), Some(facts)) = (self.snapshot.bridge.clone(), self.facts.as_ref())
-            else {
-                self.sweep.clear();
-                return;
-            };
-            let settings = RunSettings {
-                model,
-                terms: model.terms(),
-                theta,
-                linearised: self.settings.linearised,
-                load: self.settings.load.clone(),
-            };
-            if let Ok(run) = Passage::new(bridge, facts, &settings) {
-                self.sweep_run = Some((model, theta, run));
-            }
-            return;
-        }
-        let Some((model, theta, mut run)) = self.sweep_run.take() else {
+        let Some(run) = &self.run else {
             return;
         };
-        let started = Instant::now();
-        let mut n = 0;
-        while n < budget.max_steps && started.elapsed() < budget.time {
-            match run.step() {
-                Ok(true) => {
-                    n += 1;
-                    self.steps_since_publish += 1;
-                }
-                Ok(false) => {
-                    let daf = daf_of(&run.history, &run.reference);
-                    self.push_point(model, theta, daf);
-                    return;
-                }
-                Err(_) => return,
-            }
+        let (model, theta) = (self.settings.model, self.settings.theta);
+        if self.settings.terms != model.terms() {
+            return;
         }
-        self.sweep_run = Some((model, theta, run));
+        let point = DafPoint {
+            model,
+            theta,
+            dafs: run.dafs(),
+        };
+        if !point.midspan().is_finite() {
+            return;
+        }
+        self.curve_points
+            .retain(|p| !(p.model == model && (p.theta - theta).abs() < 1e-9));
+        self.curve_points.push(point);
+        self.curve_points
+            .sort_by(|a, b| a.theta.total_cmp(&b.theta));
+        self.snapshot.daf_curve = Arc::new(self.curve_points.clone());
     }
 
     fn publish(&mut self, force: bool) {
@@ -1164,13 +1238,11 @@ impl Worker {
         s.playback_rate = self.rate;
         s.comparing = self.compare;
         s.comparison = Arc::new(self.companions.iter().map(Companion::track).collect());
-        let left = self.sweep.len() + usize::from(self.sweep_run.is_some());
-        s.sweep = (left > 0).then_some(SweepProgress {
-            done: self.sweep_total - left,
-            total: self.sweep_total,
-        });
+        s.sweep = self.curves.as_ref().and_then(Curves::progress);
+        s.curves = self.curve_driver != CurveDriver::Off;
         if let Some(run) = self.run.as_ref() {
-            let (beam_axial, cable_axial, daf) = run.forces();
+            let state = run.stepper.state();
+            let (beam_axial, cable_axial, daf) = run.forces(&state.displacement);
             let s = &mut self.snapshot;
             s.beam_axial = Arc::new(beam_axial);
             s.cable_axial = Arc::new(cable_axial);
@@ -1184,11 +1256,11 @@ impl Worker {
             s.time = run.time();
             s.end_time = run.end_time();
             s.dt = run.dt();
-            s.strip_front = run.transient.strip_front();
+            s.strip_front = run.front();
             s.strip_length = run.strip_length;
             s.coach_length = run.coach_length;
-            s.displacement = Arc::new(run.transient.displacement().to_vec());
-            s.inertial = Arc::new(run.inertial_forces());
+            s.inertial = Arc::new(run.inertial_forces(&state));
+            s.displacement = Arc::new(state.displacement);
             s.history = Arc::new(run.history.clone());
             s.reference = Arc::clone(&run.reference);
         }
@@ -1200,18 +1272,6 @@ impl Worker {
             Err(poisoned) => *poisoned.into_inner() = published,
         }
         (self.wake)();
-    }
-}
-
-/// The DAF of the girder's midspan deflection: max |U3| of a run over max |U3| of its
-/// quasi-static reference.
-pub fn daf_of(run: &History, reference: &History) -> f64 {
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let r = peak(&reference.girder_u3_050);
-    if r > 0.0 {
-        peak(&run.girder_u3_050) / r
-    } else {
-        f64::NAN
     }
 }
 
@@ -1233,7 +1293,7 @@ pub fn run_headless(
     until: Until,
 ) -> Result<Snapshot, String> {
     let shared = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
-    let mut worker = Worker::new(shared, Box::new(|| {}), settings);
+    let mut worker = Worker::new(shared, Box::new(|| {}), settings, CurveDriver::Off);
     worker.load(scenario);
     if let RunStatus::Rejected(why) = &worker.snapshot.status {
         return Err(why.clone());
@@ -1268,7 +1328,7 @@ mod tests {
             theta: 40.0,
             ..RunSettings::default()
         };
-        SolverHandle::in_frame(scenario, settings, false, Box::new(|| {}), budget)
+        SolverHandle::in_frame(scenario, settings, false, true, Box::new(|| {}), budget)
     }
 
     #[test]
@@ -1303,32 +1363,57 @@ mod tests {
     }
 
     #[test]
-    fn in_frame_sweep_fills_the_curve_progressively() {
+    fn in_frame_curves_fill_progressively_from_the_bridge_on() {
         let mut h = in_frame(Budget {
             time: Duration::from_secs(60),
             max_steps: 100,
         });
         h.pump();
         h.pump();
-        h.send(Command::Sweep {
-            thetas: vec![40.0, 60.0],
-            models: vec![MassModel::Mfm],
-        });
         let mut partial = false;
-        for _ in 0..10_000 {
+        for _ in 0..100_000 {
             h.pump();
             let s = h.latest();
-            if s.daf_curve.len() == 1 && s.sweep.is_some() {
+            if !s.daf_curve.is_empty() && s.sweep.is_some() {
                 partial = true;
             }
-            if s.sweep.is_none() && !s.daf_curve.is_empty() {
+            if s.sweep.is_none() {
                 break;
             }
         }
         let s = h.latest();
-        assert!(partial, "a point appeared while the sweep went on");
-        assert_eq!(s.daf_curve.len(), 2);
-        assert!(s.daf_curve.iter().all(|p| p.daf.is_finite() && p.daf > 0.5));
+        assert!(partial, "points appeared while the curves went on");
+        assert!(s.sweep.is_none(), "the curves ended");
+        // The beam has no stability limit in the way: every model at every speed.
+        assert_eq!(s.daf_curve.len(), curves::SPEEDS * curves::MODELS.len());
+        assert!(
+            s.daf_curve
+                .iter()
+                .all(|p| p.midspan().is_finite() && p.midspan() > 0.5)
+        );
+        assert!(s.daf_curve.windows(2).all(|w| w[0].theta <= w[1].theta));
+    }
+
+    #[test]
+    fn a_new_load_drops_the_old_curves() {
+        let mut h = in_frame(Budget {
+            time: Duration::from_secs(60),
+            max_steps: 2_000,
+        });
+        h.pump();
+        h.pump();
+        while h.latest().daf_curve.is_empty() {
+            h.pump();
+        }
+        let settings = RunSettings {
+            load: LoadChoice::HslmA(1),
+            ..h.latest().settings.clone()
+        };
+        h.send(Command::SetRun(settings));
+        h.pump();
+        let s = h.latest();
+        assert!(s.sweep.is_some_and(|p| p.done <= 4), "{:?}", s.sweep);
+        assert!(s.daf_curve.len() <= 4);
     }
 
     #[test]

@@ -2,15 +2,14 @@
 //! adds what only the page needs: open a scenario TOML from disk (the same parser as the
 //! command line), download the run's history as CSV (the same writer as `tiedarch run
 //! --history`) and the view as PNG, and a small status in the DOM for scripts
-//! (`#tiedarch-status`: frames, status, steps/s, time to the first frame, the Play button's
-//! position). URL switches: `?gl` forces WebGL2 (else WebGPU where the browser has it,
-//! with eframe's fallback to WebGL2), `?paused` starts without playing, `?sweep` starts a
-//! sweep (a measurement of the solver's speed in the page).
+//! (`#tiedarch-status`: frames, status, steps/s, the DAF curves' passages done, time to
+//! the first frame, the Play button's position). URL switches: `?gl` forces WebGL2 (else
+//! WebGPU where the browser has it, with eframe's fallback to WebGL2), `?paused` starts
+//! without playing.
 //!
 //! There are no threads on wasm: the solver runs inside the frames
 //! ([`super::solver::SolverHandle::pump`]).
 
-use super::model_choice::MassModel;
 use super::solver::{Command, RunStatus, Snapshot};
 use super::{AppOptions, TiedArchApp};
 use crate::analyses::responses::history_csv;
@@ -227,14 +226,6 @@ pub fn frame_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             state.listening = true;
             listen_for_files(&ctx, &state.loaded);
             state.scenario_name = app.panel.scenario.name.clone();
-            if query_has("sweep") {
-                // Measurement hook (like TIEDARCH_SWEEP_ON_START natively): the solver's
-                // speed in the page, on whole passages.
-                app.solver.send(Command::Sweep {
-                    thetas: (1..=10).map(|k| 0.1 * f64::from(k)).collect(),
-                    models: vec![MassModel::Mfm, MassModel::Sa, MassModel::Nsa],
-                });
-            }
         }
         let read = state.loaded.borrow_mut().take();
         if let Some((name, read)) = read {
@@ -358,6 +349,10 @@ fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect
         "data-steps-per-second",
         &format!("{:.1}", snap.steps_per_second),
     );
+    let (done, total) = snap.sweep.map_or((0, 0), |p| (p.done, p.total));
+    set("data-curves-done", &done.to_string());
+    set("data-curves-total", &total.to_string());
+    set("data-curve-points", &snap.daf_curve.len().to_string());
     set(
         "data-message",
         state.message.as_ref().map_or("", |(_, m)| m.as_str()),

@@ -36,7 +36,7 @@ use super::eigen::{self, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
 use super::linear::dot;
 use super::transient::{
-    Growth, Progress, Record, Schedule, StepOutcome, StepRule, Stepper, TransientSettings,
+    Growth, Progress, Record, Schedule, State, StepOutcome, StepRule, Stepper, TransientSettings,
     integrator,
 };
 use crate::analyses::modal;
@@ -1095,6 +1095,8 @@ pub struct ReducedTransient {
     time: f64,
     steps: usize,
     pending: Pending,
+    /// Steps recorded together ([`RECOVERY_BLOCK`], or 1 for a live view).
+    block: usize,
     growth: Growth,
 }
 
@@ -1161,6 +1163,7 @@ impl ReducedTransient {
             time: 0.0,
             steps: 0,
             pending: Pending::default(),
+            block: RECOVERY_BLOCK,
             growth,
         })
     }
@@ -1342,7 +1345,7 @@ impl ReducedTransient {
         self.a = a1;
         self.time = t_next;
         self.steps = step_next;
-        if self.pending.steps.len() == RECOVERY_BLOCK || self.record.is_finished_at(self.time) {
+        if self.pending.steps.len() >= self.block || self.record.is_finished_at(self.time) {
             self.flush()?;
         }
         Ok(StepOutcome::Advanced { iterations: 1 })
@@ -1358,6 +1361,19 @@ impl Stepper for ReducedTransient {
             record: &self.record,
             modes: Some(self.reduced.len()),
         }
+    }
+    /// The displacement with its static correction; velocity and acceleration of the
+    /// modes alone (Φ v, Φ a), the ones the moving mass's interaction forces see.
+    fn state(&self) -> State {
+        let shapes = &self.reduced.shapes;
+        State {
+            displacement: self.displacement(),
+            velocity: (shapes * &self.v).as_slice().to_vec(),
+            acceleration: (shapes * &self.a).as_slice().to_vec(),
+        }
+    }
+    fn record_every_step(&mut self) {
+        self.block = 1;
     }
     /// On the reduced model's static response matrices (the run is linearised).
     fn quasi_static(

@@ -369,12 +369,30 @@ pub struct Progress<'a> {
     pub modes: Option<usize>,
 }
 
-/// What [`crate::analyses::passage::run`] drives: a resumable run, direct or reduced.
+/// A run's live state (from the dead-load state, equation vectors) at its clock.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Displacement.
+    pub displacement: Vec<f64>,
+    /// Velocity.
+    pub velocity: Vec<f64>,
+    /// Acceleration.
+    pub acceleration: Vec<f64>,
+}
+
+/// What [`crate::analyses::passage::run`] and the visualiser drive: a resumable run,
+/// direct or reduced.
 pub trait Stepper {
     /// Advances one time step.
     fn step(&mut self) -> Result<StepOutcome, SolverError>;
     /// Where the run stands.
     fn progress(&self) -> Progress<'_>;
+    /// The live state at the integration's clock, for drawing (the reduced run expands
+    /// its modal coordinates here, so it is not for every step of a batch run).
+    fn state(&self) -> State;
+    /// Records every step's sample as the step is taken, so that the record never lags
+    /// the state (a live view); a batch run may record in blocks.
+    fn record_every_step(&mut self) {}
     /// The quasi-static reference of the run's load with its front at c t for each of
     /// `times` (linear about the prestressed state where `linearised`), measured as the run
     /// measures: on the whole model, solved again for every position.
@@ -401,6 +419,13 @@ impl Stepper for Transient {
         Progress {
             record: &self.record,
             modes: None,
+        }
+    }
+    fn state(&self) -> State {
+        State {
+            displacement: self.u.clone(),
+            velocity: self.v.clone(),
+            acceleration: self.a.clone(),
         }
     }
 }

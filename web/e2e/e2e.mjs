@@ -2,9 +2,12 @@
 // Debian's headless chromium (WebGL2 through SwiftShader), waits for the first frame,
 // presses the Browser window's Play button at the position the app publishes, takes a
 // screenshot, checks that the bridge and a plot were drawn, loads a bad and a good
-// scenario TOML through the file input, and fails on any console error.
+// scenario TOML through the file input, and fails on any console error. Before it
+// presses Play it measures the DAF curves the page computes from the bridge on: the
+// solver steps per second while they run and the time their first 30 passages take
+// (reported, not asserted beyond being finite: the machine decides them).
 //
-//   node web/e2e/e2e.mjs [--dist web/dist] [--out web/e2e/out] [--query gl] [--sweep]
+//   node web/e2e/e2e.mjs [--dist web/dist] [--out web/e2e/out] [--query gl]
 //
 // Prints one JSON line of measurements (time to the first frame, steps/s, backend).
 import { chromium } from 'playwright-core';
@@ -23,7 +26,6 @@ const opt = (name, dflt) => {
 const dist = path.resolve(opt('dist', path.join(root, 'web/dist')));
 const out = path.resolve(opt('out', path.join(here, 'out')));
 const query = opt('query', '');
-const sweep = args.includes('--sweep');
 fs.mkdirSync(out, { recursive: true });
 
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
@@ -82,7 +84,7 @@ try {
     }
   };
 
-  const q = ['paused', query, sweep ? 'sweep' : ''].filter(Boolean).join('&');
+  const q = ['paused', query].filter(Boolean).join('&');
   const started = Date.now();
   await page.goto(`http://127.0.0.1:${port}/?${q}`);
   let s = await waitStatus('the first frame', (s) => Number(s.frames) >= 1, 30000);
@@ -91,17 +93,31 @@ try {
   s = await waitStatus('the bridge (paused)', (s) => s.status === 'paused', 120000);
   result.bridge_built_ms = Date.now() - started;
 
-  if (sweep) {
-    // Measurement only: the sweep steps whole passages as fast as the frame budget lets.
+  {
+    // The curves: whole passages stepped in the frames, from the bridge on.
+    const t0 = Date.now();
     const rates = [];
-    for (let i = 0; i < 40; i += 1) {
+    for (;;) {
       await page.waitForTimeout(250);
-      const r = Number((await status()).stepsPerSecond);
+      const c = await status();
+      const r = Number(c.stepsPerSecond);
       if (r > 0) rates.push(r);
+      // (Once every curve has ended the page shows no progress: its points then count.)
+      if (Number(c.curvesDone) >= 30 || Number(c.curvePoints) >= 30) break;
+      if (Date.now() - t0 > 180000) {
+        fail(`30 curve passages took over 180 s; status ${JSON.stringify(c)}`);
+        break;
+      }
     }
     rates.sort((a, b) => a - b);
-    result.sweep_steps_per_second_median = rates[Math.floor(rates.length / 2)] ?? 0;
-  } else {
+    result.curves_30_passages_s = (Date.now() - t0) / 1000;
+    result.curve_steps_per_second_median = rates[Math.floor(rates.length / 2)] ?? 0;
+    result.curve_points = Number((await status()).curvePoints);
+    if (!Number.isFinite(result.curves_30_passages_s) || !(result.curve_steps_per_second_median > 0)) {
+      fail(`curve measurements not finite: ${JSON.stringify(result)}`);
+    }
+  }
+  {
     // Press a button where the app says it is (CSS px from the canvas's corner).
     const box = await page.locator('#tiedarch-canvas').boundingBox();
     const press = async (rect, name) => {

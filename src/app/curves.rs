@@ -1,0 +1,327 @@
+//! The live DAF-versus-ϑ curves: whole passages of the four mass models over the curve's
+//! speeds on the reduced model, computed in the background from the moment a bridge or a
+//! load is chosen, and dropped (cancelled) when either changes.
+//!
+//! Each point is a case of `tiedarch::analyses::sweep` (the same [`CaseRun`] as `tiedarch
+//! sweep`, so a point is the CLI's row: its stability check, its DAFs). Natively the cases
+//! run on threads of their own, each taking the next case from a shared counter, so the
+//! points arrive in the curves' order; on wasm, where there are no threads, one case at a
+//! time is stepped inside the solver's rounds, a budget at a time. The order runs the
+//! fastest passages first and spreads the speeds (bit-reversed), so that every curve has
+//! its shape after its first few points and fills in from there.
+
+use super::load_choice::LoadChoice;
+use super::solver::{DafPoint, SweepProgress};
+use crate::analyses::sweep::{Case, CaseRun, Row, Speed, Variant};
+use crate::loads::axle_train::Axle;
+use crate::loads::moving_strip::MassModel;
+use crate::solvers::transient::Method;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::Arc;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::mpsc::{self, Receiver};
+use std::time::Duration;
+use web_time::Instant;
+
+/// Speeds on each curve.
+pub const SPEEDS: usize = 50;
+
+/// The strip's curves: ϑ = 0.02 … 1.0.
+pub const STRIP_THETA: (f64, f64) = (0.02, 1.0);
+
+/// A train's curves, km/h: 100 … 420.
+pub const TRAIN_KMH: (f64, f64) = (100.0, 420.0);
+
+/// The curves' speeds as the app's ϑ (m/s over `speed_scale`, the speed of ϑ = 1; 1 m/s
+/// where the scenario has no eq. 13 scale): [`STRIP_THETA`] for the strip (as α = c /
+/// (2 f1 L) without a scale, `per_alpha` m/s each), [`TRAIN_KMH`] for a train; [`SPEEDS`]
+/// evenly spaced.
+pub fn thetas(load: &LoadChoice, speed_scale: Option<f64>, per_alpha: f64) -> Vec<f64> {
+    let (from, to) = match (load, speed_scale) {
+        (LoadChoice::Strip, Some(_)) => STRIP_THETA,
+        (LoadChoice::Strip, None) => (STRIP_THETA.0 * per_alpha, STRIP_THETA.1 * per_alpha),
+        (_, scale) => {
+            let s = 3.6 * scale.unwrap_or(1.0);
+            (TRAIN_KMH.0 / s, TRAIN_KMH.1 / s)
+        }
+    };
+    (0..SPEEDS)
+        .map(|i| from + (to - from) * i as f64 / (SPEEDS - 1) as f64)
+        .collect()
+}
+
+/// The order of the cases over `speeds` speeds (ascending) and `models` models: the
+/// fastest speed first, then the others bit-reversed (halves, quarters, …), every model at
+/// a speed before the next speed.
+pub fn order(speeds: usize, models: usize) -> Vec<(usize, usize)> {
+    let bits = usize::BITS - speeds.saturating_sub(1).leading_zeros();
+    let mut by_speed: Vec<usize> = (0..1usize << bits)
+        .map(|i| i.reverse_bits() >> (usize::BITS - bits))
+        .filter(|&i| i < speeds)
+        .map(|i| speeds - 1 - i)
+        .collect();
+    by_speed.dedup();
+    by_speed
+        .into_iter()
+        .flat_map(|s| (0..models).map(move |m| (s, m)))
+        .collect()
+}
+
+/// The curves' models.
+pub const MODELS: [MassModel; 4] = MassModel::ALL;
+
+/// One curve point's case at `speed` m/s: the reduced model, the scenario's strip length.
+fn case(model: MassModel, speed: f64) -> Case {
+    Case {
+        model,
+        speed: Speed::MetresPerSecond(speed),
+        lp_ratio: None,
+        linearised: true,
+        method: Some(Method::Modal),
+    }
+}
+
+/// A curve's case: model, speed as ϑ and in m/s.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    model: MassModel,
+    theta: f64,
+    speed: f64,
+}
+
+impl Point {
+    fn case(&self) -> Case {
+        case(self.model, self.speed)
+    }
+
+    /// The case's row as a curve point (None where it was not run or diverged: the curve
+    /// has a gap there).
+    fn of(&self, row: &Row) -> Option<DafPoint> {
+        (row.status == "ok").then(|| DafPoint {
+            model: self.model,
+            theta: self.theta,
+            dafs: row.daf.clone(),
+        })
+    }
+}
+
+/// The curves being computed, and the points so far.
+pub struct Curves {
+    total: usize,
+    done: usize,
+    job: Job,
+}
+
+impl std::fmt::Debug for Curves {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Curves({}/{})", self.done, self.total)
+    }
+}
+
+/// Who computes them.
+enum Job {
+    /// Threads of their own, sending finished points.
+    #[cfg(not(target_arch = "wasm32"))]
+    Threads {
+        points: Receiver<(Option<DafPoint>, usize)>,
+        cancel: Arc<AtomicBool>,
+    },
+    /// Stepped in the solver's rounds (the in-frame driver's).
+    InFrame {
+        variant: Variant,
+        axles: Option<Vec<Axle>>,
+        cases: Vec<Point>,
+        next: usize,
+        running: Option<Box<(Point, CaseRun)>>,
+    },
+}
+
+impl Curves {
+    /// Starts the curves of `variant` under the strip or the train `axles` at `thetas`
+    /// (`speed_scale` m/s each): on threads of their own where `threaded` (native only),
+    /// else stepped by [`Self::poll`].
+    pub fn start(
+        variant: Variant,
+        axles: Option<Vec<Axle>>,
+        thetas: &[f64],
+        speed_scale: f64,
+        threaded: bool,
+    ) -> Self {
+        let cases: Vec<Point> = order(thetas.len(), MODELS.len())
+            .into_iter()
+            .map(|(s, m)| Point {
+                model: MODELS[m],
+                theta: thetas[s],
+                speed: thetas[s] * speed_scale,
+            })
+            .collect();
+        let total = cases.len();
+        #[cfg(not(target_arch = "wasm32"))]
+        if threaded {
+            return Self {
+                total,
+                done: 0,
+                job: Self::threads(variant, axles, cases),
+            };
+        }
+        #[cfg(target_arch = "wasm32")]
+        let _ = threaded;
+        Self {
+            total,
+            done: 0,
+            job: Job::InFrame {
+                variant,
+                axles,
+                cases,
+                next: 0,
+                running: None,
+            },
+        }
+    }
+
+    /// A thread for every core but one (the passage and the UI keep theirs), at least
+    /// one, each running the next case until none is left or the curves are dropped.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn threads(variant: Variant, axles: Option<Vec<Axle>>, cases: Vec<Point>) -> Job {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let (sender, points) = mpsc::channel();
+        let shared = Arc::new((variant, axles, cases, AtomicUsize::new(0)));
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().max(2) - 1);
+        for i in 0..threads {
+            let (shared, cancel, sender) =
+                (Arc::clone(&shared), Arc::clone(&cancel), sender.clone());
+            let spawned = std::thread::Builder::new()
+                .name(format!("tiedarch-curves-{i}"))
+                .spawn(move || {
+                    let (variant, axles, cases, next) = &*shared;
+                    let stop = || cancel.load(Ordering::Relaxed);
+                    while !stop() {
+                        let Some(p) = cases.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                            return;
+                        };
+                        let run = crate::analyses::sweep::run_case_with(
+                            variant,
+                            &p.case(),
+                            axles.as_deref(),
+                            &stop,
+                        );
+                        let found = run
+                            .ok()
+                            .map_or((None, 0), |(row, _)| (p.of(&row), row.steps));
+                        if stop() || sender.send(found).is_err() {
+                            return;
+                        }
+                    }
+                });
+            if spawned.is_err() {
+                break;
+            }
+        }
+        Job::Threads { points, cancel }
+    }
+
+    /// Takes the points finished since the last call (in-frame: steps the cases first,
+    /// for up to `budget` and `max_steps` steps: under a browser's virtual time the clock
+    /// stands still within a frame) and appends them to `curve`. Returns whether any case
+    /// ended, and the time steps taken (in-frame) or those of the cases that ended
+    /// (threads).
+    pub fn poll(
+        &mut self,
+        curve: &mut Vec<DafPoint>,
+        budget: Duration,
+        max_steps: usize,
+    ) -> (bool, usize) {
+        let before = self.done;
+        let mut steps = 0;
+        match &mut self.job {
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Threads { points, .. } => {
+                let _ = (budget, max_steps);
+                for (p, n) in points.try_iter() {
+                    self.done += 1;
+                    steps += n;
+                    curve.extend(p);
+                }
+            }
+            Job::InFrame {
+                variant,
+                axles,
+                cases,
+                next,
+                running,
+            } => {
+                let started = Instant::now();
+                while started.elapsed() < budget && steps < max_steps {
+                    let Some(current) = running.as_mut() else {
+                        let Some(&p) = cases.get(*next) else {
+                            break;
+                        };
+                        *next += 1;
+                        match CaseRun::start(variant, &p.case(), axles.as_deref()) {
+                            Ok(run) => *running = Some(Box::new((p, run))),
+                            Err(_) => self.done += 1,
+                        }
+                        continue;
+                    };
+                    if current.1.step() {
+                        steps += 1;
+                        continue;
+                    }
+                    if let Some(ended) = running.take()
+                        && let (p, run) = *ended
+                        && let Ok((row, _)) = run.finish(variant)
+                    {
+                        curve.extend(p.of(&row));
+                    }
+                    self.done += 1;
+                }
+            }
+        }
+        (self.done > before, steps)
+    }
+
+    /// How far they are (None once every case has ended).
+    pub fn progress(&self) -> Option<SweepProgress> {
+        (self.done < self.total).then_some(SweepProgress {
+            done: self.done,
+            total: self.total,
+        })
+    }
+}
+
+impl Drop for Curves {
+    fn drop(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Job::Threads { cancel, .. } = &self.job {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_order_visits_every_case_once_fastest_first() {
+        let o = order(50, 4);
+        assert_eq!(o.len(), 200);
+        let mut seen = o.clone();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), 200);
+        assert_eq!(o[0], (49, 0));
+        // Coarse first: the first 8 speeds span the range.
+        let first: Vec<usize> = o.iter().step_by(4).take(8).map(|c| c.0).collect();
+        assert!(first.iter().any(|&s| s < 10) && first.iter().any(|&s| s > 40));
+    }
+
+    #[test]
+    fn the_strip_speeds_run_from_0_02_to_1() {
+        let t = thetas(&LoadChoice::Strip, Some(313.2), 1.0);
+        assert_eq!(t.len(), SPEEDS);
+        assert!((t[0] - 0.02).abs() < 1e-12 && (t[SPEEDS - 1] - 1.0).abs() < 1e-12);
+    }
+}
