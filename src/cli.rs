@@ -1198,28 +1198,29 @@ fn print_envelope(e: &envelope::Envelope) {
         e.resolved_hz
     );
     out!(
-        "{:<10} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
+        "{:<10} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
         "train",
         "km/h",
         "u3 .50",
         "M2 gird",
         "M2 arch",
         "dN hang",
+        "dN each",
         "a [m/s2]",
         "a raw"
     );
     for p in e.points.iter().chain(&e.envelope) {
-        let dafs = p
-            .main_dafs()
-            .map(|x| x.map_or("-".to_string(), |v| format!("{v:.3}")));
+        let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+        let dafs = p.main_dafs().map(f);
         out!(
-            "{:<10} {:>7.1} {:>8} {:>8} {:>8} {:>8} {:>9.3} {:>9.3}  {}",
+            "{:<10} {:>7.1} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9.3} {:>9.3}  {}",
             p.train,
             p.kmh,
             dafs[0],
             dafs[1],
             dafs[2],
             dafs[3],
+            f(p.daf.hanger_dn_per_hanger_max),
             p.acceleration_mps2,
             p.acceleration_unfiltered_mps2,
             p.message.as_deref().unwrap_or_default()
@@ -1275,7 +1276,7 @@ fn print_envelope(e: &envelope::Envelope) {
 
 fn print_rows(rows: &[Row]) {
     out!(
-        "{:<6} {:>6} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7}",
+        "{:<6} {:>6} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7}",
         "model",
         "theta",
         "c [m/s]",
@@ -1288,13 +1289,15 @@ fn print_rows(rows: &[Row]) {
         "M2 arch",
         "N hang",
         "dN hang",
+        "N each",
+        "dN each",
         "steps",
         "wall s"
     );
     let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
     for r in rows {
         out!(
-            "{:<6} {:>6} {:>8.2} {:>6.2} {:>6.3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7.3}{}",
+            "{:<6} {:>6} {:>8.2} {:>6.2} {:>6.3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6} {:>7.3}{}",
             r.model,
             r.theta.map_or("-".into(), |t| format!("{t:.3}")),
             r.speed_mps,
@@ -1307,6 +1310,8 @@ fn print_rows(rows: &[Row]) {
             f(r.daf.arch_m2_max),
             f(r.daf.hanger_n_max),
             f(r.daf.hanger_dn_max),
+            f(r.daf.hanger_n_per_hanger_max),
+            f(r.daf.hanger_dn_per_hanger_max),
             r.steps,
             r.wall_s,
             r.message
@@ -1314,6 +1319,10 @@ fn print_rows(rows: &[Row]) {
                 .map_or(String::new(), |m| format!("  {m}"))
         );
     }
+    out!(
+        "hangers: N, dN the largest force (total, increment) over all hangers over the largest \
+         static one; N each, dN each the largest per-hanger DAF (the paper's Fig. 9)"
+    );
 }
 
 fn write_history(
@@ -1338,30 +1347,49 @@ fn write_distributions(
     d: &tiedarch::analyses::dynamic_amplification::Distributions,
 ) -> Result<(), Error> {
     let o = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
-    let mut text = String::from("member,index,x1_m,daf_m2,daf_n,daf_n_total\n");
-    for (i, x) in d.girder_x.iter().enumerate() {
-        text.push_str(&format!(
-            "girder,{i},{x:.4},{},{},\n",
-            o(&d.girder_m2[i]),
-            o(&d.girder_n[i])
-        ));
-    }
-    let per_rib = d.rib_x.len() / 2;
-    for (i, x) in d.rib_x.iter().enumerate() {
-        let rib = if i < per_rib { "rib-" } else { "rib+" };
-        text.push_str(&format!(
-            "{rib},{},{x:.4},{},{},\n",
-            i % per_rib.max(1),
-            o(&d.rib_m2[i]),
-            o(&d.rib_n[i])
-        ));
-    }
+    let mut text = String::from("member,at,index,x1_m,daf_m2,daf_n,daf_n_total\n");
+    let mut rows = |member: &dyn Fn(usize) -> (&'static str, usize),
+                    at: &str,
+                    x: &[f64],
+                    m2: Option<&[Option<f64>]>,
+                    n: Option<&[Option<f64>]>| {
+        for (i, x) in x.iter().enumerate() {
+            let (member, index) = member(i);
+            let daf = |v: Option<&[Option<f64>]>| v.map_or(String::new(), |v| o(&v[i]));
+            text.push_str(&format!(
+                "{member},{at},{index},{x:.4},{},{},\n",
+                daf(m2),
+                daf(n)
+            ));
+        }
+    };
+    let girder = |i: usize| ("girder", i);
+    rows(&girder, "node", &d.girder_nodes_x, Some(&d.girder_m2), None);
+    rows(&girder, "element", &d.girder_x, None, Some(&d.girder_n));
+    let rib = |count: usize| {
+        let per_rib = (count / 2).max(1);
+        move |i: usize| (if i < per_rib { "rib-" } else { "rib+" }, i % per_rib)
+    };
+    rows(
+        &rib(d.rib_nodes_x.len()),
+        "node",
+        &d.rib_nodes_x,
+        Some(&d.rib_m2),
+        None,
+    );
+    rows(
+        &rib(d.rib_x.len()),
+        "element",
+        &d.rib_x,
+        None,
+        Some(&d.rib_n),
+    );
     let hangers = &variant.bridge.model.hangers;
     let per_plane = hangers.len() / 2;
     for (i, h) in hangers.iter().enumerate() {
         let plane = if h.plane == 0 { "hanger-" } else { "hanger+" };
         text.push_str(&format!(
-            "{plane},{},{:.4},,{},{}\n",
+            "{plane},hanger,{},{:.4},,{},{}\n",
             i % per_plane.max(1),
             h.x1,
             o(&d.hanger_dn[i]),

@@ -167,7 +167,72 @@ fn every_daf(d: &Dafs) -> Vec<(&'static str, Option<f64>)> {
         ("arch N", d.arch_n_max),
         ("hanger N", d.hanger_n_max),
         ("hanger dN", d.hanger_dn_max),
+        ("hanger N per hanger", d.hanger_n_per_hanger_max),
+        ("hanger dN per hanger", d.hanger_dn_per_hanger_max),
     ]
+}
+
+#[test]
+#[ignore = "slow study: run in release with --ignored"]
+fn every_dafs_converges_in_mesh_where_the_strip_is_short_and_fast() {
+    // Issue 17's cases (MFM, linearised, ρ∞ = 0.8, 5.43 s of free vibration): L_p/L = 0.25
+    // at ϑ = 1.14 and 2.28, L_p/L = 1 at ϑ = 0.38. Doubling every element count (the time
+    // step follows the girder element) changes every DAF, the force DAFs included, by less
+    // than 0.5 % (measured ≤ 0.41 %), but one, printed: the largest per-hanger DAF on the
+    // total force moves by up to 0.75 % (ϑ = 1.14). It sits at hanger 14, whose dead force
+    // (245 kN against ~1100 kN for the inner hangers) converges only as the square of the
+    // rib element (the ribs are chords of the parabola: 244.9, 249.3, 250.5 kN at 8, 16, 32
+    // rib elements per panel), and the per-hanger measure amplifies it (REPORT, Fig. 9);
+    // the same hanger's DAF on the increment converges. The whole model: the reduced
+    // model's own cut-off error moves with the mesh's modes (rib M2 +0.6 % at ϑ = 2.28).
+    use rayon::prelude::*;
+    let common = ["run.rho_inf=0.8", "run.free_vibration_s=5.43"].map(String::from);
+    let base = Variant::new("paper-300", &common).unwrap();
+    let m = &base.bridge.scenario.mesh;
+    let mut doubled = vec![
+        format!("mesh.girder_per_panel={}", 2 * m.girder_per_panel),
+        format!("mesh.arch_per_panel={}", 2 * m.arch_per_panel),
+        format!("mesh.hanger_elements={}", 2 * m.hanger_elements),
+        format!("mesh.strut_elements={}", 2 * m.strut_elements),
+    ];
+    doubled.extend(common);
+    let doubled = Variant::new("paper-300", &doubled).unwrap();
+    let cases = [(0.25, 1.14), (0.25, 2.28), (1.0, 0.38)];
+    let meshes = [&base, &doubled];
+    let jobs: Vec<(f64, f64, &Variant)> = cases
+        .iter()
+        .flat_map(|&(lp, theta)| meshes.map(|v| (lp, theta, v)))
+        .collect();
+    let rows: Vec<Dafs> = jobs
+        .par_iter()
+        .map(|&(lp, theta, v)| {
+            let case = Case {
+                model: MassModel::Mfm,
+                speed: Speed::Theta(theta),
+                lp_ratio: Some(lp),
+                linearised: true,
+                method: Some(Method::Direct),
+            };
+            let (row, _) = run_case(v, &case, &|| false).unwrap();
+            assert_eq!(row.status, "ok", "{:?}", row.message);
+            row.daf
+        })
+        .collect();
+    let mut failures = Vec::new();
+    for (pair, &(lp, theta)) in rows.chunks_exact(2).zip(&cases) {
+        for ((name, a), (_, b)) in every_daf(&pair[0]).into_iter().zip(every_daf(&pair[1])) {
+            let (a, b) = (a.unwrap(), b.unwrap());
+            let change = b / a - 1.0;
+            println!(
+                "L_p/L {lp} ϑ {theta} {name}: {a:.4} → {b:.4} ({:+.3} %)",
+                100.0 * change
+            );
+            if name != "hanger N per hanger" && change.abs() >= 5e-3 {
+                failures.push(format!("L_p/L {lp} ϑ {theta} {name}: {a} → {b}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 #[test]
@@ -257,4 +322,35 @@ fn modal_superposition_converges_with_the_number_of_modes() {
     }
     assert!(errors[0] < errors[2], "no convergence: {errors:?}");
     assert!(errors[0] < 2.5e-3, "5 Hz: {:.3} %", 100.0 * errors[0]);
+}
+
+#[test]
+#[ignore = "slow study: run in release with --ignored"]
+fn both_hanger_measures_are_what_they_are_named() {
+    // The largest per-hanger DAF (the paper's measure) is the largest of the distribution's
+    // per-hanger values; the global one is the largest force over all hangers and times
+    // over the largest quasi-static one; the first is never below the second.
+    let v = Variant::new("paper-300", &[]).unwrap();
+    let r = linear_passage(&v, MassModel::Mfm, 0.57, Method::Modal, None);
+    let (d, dist) = (r.dafs.unwrap(), r.distributions.unwrap());
+    let largest = |x: &[Option<f64>]| x.iter().flatten().copied().fold(f64::MIN, f64::max);
+    assert_eq!(d.hanger_n_per_hanger_max, Some(largest(&dist.hanger_n)));
+    assert_eq!(d.hanger_dn_per_hanger_max, Some(largest(&dist.hanger_dn)));
+    let dead = &v.bridge.dead.hanger_forces;
+    let peak = |samples: &[tiedarch::analyses::responses::Sample], offset: bool| {
+        samples
+            .iter()
+            .flat_map(|s| s.hanger_n.iter().zip(dead))
+            .map(|(n, n0)| (n - if offset { *n0 } else { 0.0 }).abs())
+            .fold(0.0, f64::max)
+    };
+    for (global, offset) in [(d.hanger_n_max, false), (d.hanger_dn_max, true)] {
+        let ratio = peak(&r.history, offset) / peak(&r.reference, offset);
+        assert!(
+            (global.unwrap() / ratio - 1.0).abs() < 1e-12,
+            "{global:?} {ratio}"
+        );
+    }
+    assert!(d.hanger_n_per_hanger_max >= d.hanger_n_max);
+    assert!(d.hanger_dn_per_hanger_max >= d.hanger_dn_max);
 }

@@ -111,25 +111,36 @@ pub struct Dafs {
     pub arch_m2_max: Option<f64>,
     /// Largest rib |N| (live).
     pub arch_n_max: Option<f64>,
-    /// Largest hanger force, total (dead + live): the paper's measure.
+    /// Hanger force, total (dead + live), as the global ratio: the largest force over all
+    /// hangers over the largest quasi-static one.
     pub hanger_n_max: Option<f64>,
-    /// Largest hanger force increment (live).
+    /// Hanger force increment (live), as the global ratio.
     pub hanger_dn_max: Option<f64>,
+    /// The largest per-hanger DAF on the total force, max over i of
+    /// max_t N_i / max_pos N_i,st: the paper's measure (Figs. 9 and 13 and the 1.49 of its
+    /// text). It peaks where a hanger's dead force is small.
+    pub hanger_n_per_hanger_max: Option<f64>,
+    /// The largest per-hanger DAF on the force increment.
+    pub hanger_dn_per_hanger_max: Option<f64>,
 }
 
-/// DAFs element by element (paper Figs. 7, 8, 9, 12, 13, 14), None where the static value
-/// vanishes.
+/// DAFs node by node (M2), element by element (N) and hanger by hanger (paper Figs. 7, 8,
+/// 9, 12, 13, 14), None where the static value vanishes.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Distributions {
     /// X1 of every girder element's midpoint, m.
     pub girder_x: Vec<f64>,
+    /// X1 of every girder node, m.
+    pub girder_nodes_x: Vec<f64>,
     /// X1 of every rib element's midpoint (rib 0, then rib 1), m.
     pub rib_x: Vec<f64>,
-    /// Girder M2 DAF per element.
+    /// X1 of every rib node (rib 0, then rib 1), m.
+    pub rib_nodes_x: Vec<f64>,
+    /// Girder M2 DAF per node.
     pub girder_m2: Vec<Option<f64>>,
     /// Girder N DAF per element (live).
     pub girder_n: Vec<Option<f64>>,
-    /// Rib M2 DAF per element.
+    /// Rib M2 DAF per node.
     pub rib_m2: Vec<Option<f64>>,
     /// Rib N DAF per element (live).
     pub rib_n: Vec<Option<f64>>,
@@ -137,6 +148,10 @@ pub struct Distributions {
     pub hanger_n: Vec<Option<f64>>,
     /// Hanger DAF on the force increment, per hanger.
     pub hanger_dn: Vec<Option<f64>>,
+    /// The largest quasi-static total force of every hanger, N: the denominator of its
+    /// DAF [`Self::hanger_n`], so that the DAF's dependence on the hanger's dead force can
+    /// be told (a dead force larger by δ gives (Φ N_st + δ) / (N_st + δ)).
+    pub hanger_n_static: Vec<f64>,
 }
 
 /// dynamic / reference, None where the static reference vanishes (below 1e-12 of the
@@ -153,6 +168,44 @@ fn field_max(v: &[f64]) -> f64 {
     v.iter().map(|x| x.abs()).fold(0.0, f64::max)
 }
 
+/// The DAF of every station of a recorded field `f` (less `offset` at station i): its own
+/// max_t |X_i − offset_i| over max_pos |X_i,st − offset_i|.
+fn per_station(
+    dynamic: &[Sample],
+    reference: &[Sample],
+    f: impl Fn(&Sample) -> &Vec<f64>,
+    offset: impl Fn(usize) -> f64,
+) -> Vec<Option<f64>> {
+    let count = dynamic.first().map_or(0, |s| f(s).len());
+    let (d, r) = (
+        station_max(dynamic, count, &f, &offset),
+        station_max(reference, count, &f, &offset),
+    );
+    d.into_iter().zip(r).map(|(d, r)| ratio(d, r)).collect()
+}
+
+/// max over `samples` of |X_i − offset_i| for each of the `count` stations of field `f`.
+fn station_max(
+    samples: &[Sample],
+    count: usize,
+    f: impl Fn(&Sample) -> &Vec<f64>,
+    offset: impl Fn(usize) -> f64,
+) -> Vec<f64> {
+    (0..count)
+        .map(|i| {
+            samples
+                .iter()
+                .map(|s| (f(s)[i] - offset(i)).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect()
+}
+
+/// The largest of some DAFs, None where there is none.
+fn largest(dafs: &[Option<f64>]) -> Option<f64> {
+    dafs.iter().flatten().copied().reduce(f64::max)
+}
+
 /// The DAFs of a run against its quasi-static reference. `dead_hanger` holds the dead-load
 /// force of every hanger.
 pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Dafs {
@@ -164,6 +217,9 @@ pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Da
             .map(|(n, d)| (n - d).abs())
             .fold(0.0, f64::max)
     };
+    let hangers = |offset: &dyn Fn(usize) -> f64| {
+        largest(&per_station(dynamic, reference, |s| &s.hanger_n, offset))
+    };
     Dafs {
         girder_u3_050: scalar(&|s| s.girder_u3_050),
         girder_u3_075: scalar(&|s| s.girder_u3_075),
@@ -174,43 +230,31 @@ pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Da
         arch_n_max: scalar(&|s| field_max(&s.rib_n)),
         hanger_n_max: scalar(&|s| field_max(&s.hanger_n)),
         hanger_dn_max: scalar(&dn),
+        hanger_n_per_hanger_max: hangers(&|_| 0.0),
+        hanger_dn_per_hanger_max: hangers(&|i| dead_hanger[i]),
     }
 }
 
-/// The DAF of every element and hanger.
+/// The DAF of every node, element and hanger.
 pub fn distributions(
     bridge: &PrestressedBridge,
     dynamic: &[Sample],
     reference: &[Sample],
     dead_hanger: &[f64],
 ) -> Distributions {
-    let per =
-        |f: &dyn Fn(&Sample) -> &Vec<f64>, offset: &dyn Fn(usize) -> f64| -> Vec<Option<f64>> {
-            let count = dynamic.first().map_or(0, |s| f(s).len());
-            (0..count)
-                .map(|i| {
-                    let d = dynamic
-                        .iter()
-                        .map(|s| (f(s)[i] - offset(i)).abs())
-                        .fold(0.0, f64::max);
-                    let r = reference
-                        .iter()
-                        .map(|s| (f(s)[i] - offset(i)).abs())
-                        .fold(0.0, f64::max);
-                    ratio(d, r)
-                })
-                .collect()
-        };
-    let none = |_: usize| 0.0;
-    let (girder_x, rib_x) = responses::element_stations(bridge);
+    let per = |f: &dyn Fn(&Sample) -> &Vec<f64>| per_station(dynamic, reference, f, |_| 0.0);
+    let at = responses::stations(bridge);
     Distributions {
-        girder_x,
-        rib_x,
-        girder_m2: per(&|s| &s.girder_m2, &none),
-        girder_n: per(&|s| &s.girder_n, &none),
-        rib_m2: per(&|s| &s.rib_m2, &none),
-        rib_n: per(&|s| &s.rib_n, &none),
-        hanger_n: per(&|s| &s.hanger_n, &none),
-        hanger_dn: per(&|s| &s.hanger_n, &|i| dead_hanger[i]),
+        girder_x: at.girder_elements,
+        girder_nodes_x: at.girder_nodes,
+        rib_x: at.rib_elements,
+        rib_nodes_x: at.rib_nodes,
+        girder_m2: per(&|s| &s.girder_m2),
+        girder_n: per(&|s| &s.girder_n),
+        rib_m2: per(&|s| &s.rib_m2),
+        rib_n: per(&|s| &s.rib_n),
+        hanger_n: per(&|s| &s.hanger_n),
+        hanger_dn: per_station(dynamic, reference, |s| &s.hanger_n, |i| dead_hanger[i]),
+        hanger_n_static: station_max(reference, dead_hanger.len(), |s| &s.hanger_n, |_| 0.0),
     }
 }

@@ -494,6 +494,10 @@ fn envelope_of(points: &[Point], speeds: &[f64]) -> Vec<Point> {
                 d.arch_n_max = max_opt(d.arch_n_max, q.arch_n_max);
                 d.hanger_n_max = max_opt(d.hanger_n_max, q.hanger_n_max);
                 d.hanger_dn_max = max_opt(d.hanger_dn_max, q.hanger_dn_max);
+                d.hanger_n_per_hanger_max =
+                    max_opt(d.hanger_n_per_hanger_max, q.hanger_n_per_hanger_max);
+                d.hanger_dn_per_hanger_max =
+                    max_opt(d.hanger_dn_per_hanger_max, q.hanger_dn_per_hanger_max);
                 let (m, n) = (&mut e.dynamic, &p.dynamic);
                 m.girder_u3_mid_m = m.girder_u3_mid_m.max(n.girder_u3_mid_m);
                 m.girder_m2_nm = m.girder_m2_nm.max(n.girder_m2_nm);
@@ -561,14 +565,22 @@ fn checks(points: &[Point], members: &[MemberCode]) -> Vec<Check> {
 }
 
 /// The CSV header of [`csv_line`].
-pub const CSV_HEADER: &str = "train,speed_mps,kmh,status,daf_girder_u3_0.50,daf_girder_m2_max,daf_arch_m2_max,daf_hanger_dn_max,girder_u3_mid_m,girder_m2_nm,arch_m2_nm,hanger_dn_n,acceleration_mps2,acceleration_unfiltered_mps2,steps,dt_s,wall_s";
+pub const CSV_HEADER: &str = "train,speed_mps,kmh,status,daf_girder_u3_0.50,daf_girder_m2_max,daf_arch_m2_max,daf_hanger_dn_max,daf_hanger_n_max,daf_hanger_n_per_hanger_max,daf_hanger_dn_per_hanger_max,girder_u3_mid_m,girder_m2_nm,arch_m2_nm,hanger_dn_n,acceleration_mps2,acceleration_unfiltered_mps2,steps,dt_s,wall_s";
 
 /// One CSV line of a point.
 pub fn csv_line(p: &Point) -> String {
     let m = &p.dynamic;
+    let d = &p.daf;
     let dafs = p
         .main_dafs()
-        .map(|x| x.map_or(String::new(), |v| format!("{v:.6}")));
+        .into_iter()
+        .chain([
+            d.hanger_n_max,
+            d.hanger_n_per_hanger_max,
+            d.hanger_dn_per_hanger_max,
+        ])
+        .map(|x| x.map_or(String::new(), |v| format!("{v:.6}")))
+        .collect::<Vec<_>>();
     let maxima = [
         m.girder_u3_mid_m,
         m.girder_m2_nm,

@@ -29,11 +29,11 @@ pub struct Sample {
     pub girder_a3: Vec<f64>,
     /// Arch crown U3, mean of the ribs, m.
     pub arch_u3_crown: f64,
-    /// M2 at the midpoint of every girder element, N m.
+    /// M2 at every girder node (ascending X1, [`Probes::nodal_m2`]), N m.
     pub girder_m2: Vec<f64>,
     /// Axial force of every girder element, N.
     pub girder_n: Vec<f64>,
-    /// M2 at the midpoint of every rib element, rib 0 then rib 1, N m.
+    /// M2 at every rib node, rib 0 then rib 1 ([`Probes::nodal_m2`]), N m.
     pub rib_m2: Vec<f64>,
     /// Axial force of every rib element, rib 0 then rib 1, N.
     pub rib_n: Vec<f64>,
@@ -81,6 +81,21 @@ impl Probe {
         )
     }
 
+    /// The mean of `probes` (at least one), its terms merged by equation.
+    fn mean(probes: &[Self]) -> Self {
+        let mut terms: Vec<(usize, f64)> = probes.iter().flat_map(|p| p.0.clone()).collect();
+        terms.sort_by_key(|&(e, _)| e);
+        let mut merged: Vec<(usize, f64)> = Vec::with_capacity(terms.len());
+        for (e, c) in terms {
+            match merged.last_mut() {
+                Some((last, sum)) if *last == e => *sum += c,
+                _ => merged.push((e, c)),
+            }
+        }
+        let share = 1.0 / probes.len() as f64;
+        Self(merged.into_iter().map(|(e, c)| (e, share * c)).collect())
+    }
+
     /// The functional's value at the equation vector `q`.
     pub fn read(&self, q: &[f64]) -> f64 {
         self.0.iter().map(|&(e, c)| c * q[e]).sum()
@@ -120,9 +135,52 @@ impl AxialStrain {
     }
 }
 
-/// Rows per beam element in [`Probes::displacement`]: M2 at its midpoint, then u′, v′, w′
-/// at each of the three Gauss points of its mean axial strain.
-const BEAM_ROWS: usize = 10;
+/// Rows per beam element in [`Probes::displacement`]: u′, v′, w′ at each of the three
+/// Gauss points of its mean axial strain.
+const AXIAL_ROWS: usize = 9;
+
+/// A chain of beam elements along a member (the girder, one rib), ordered along it: its
+/// rows in [`Probes::displacement`] are M2 at each of its nodes, then [`AXIAL_ROWS`] per
+/// element.
+#[derive(Debug, Clone)]
+struct Chain {
+    nodes: usize,
+    elements: Vec<AxialStrain>,
+}
+
+impl Chain {
+    fn rows(&self) -> usize {
+        self.nodes + AXIAL_ROWS * self.elements.len()
+    }
+
+    /// M2 at the nodes and the live axial force of every element, from the chain's rows.
+    fn forces(&self, rows: &[f64], beam_axial: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (m2, axial) = rows.split_at(self.nodes);
+        let n = self
+            .elements
+            .iter()
+            .zip(axial.chunks_exact(AXIAL_ROWS))
+            .map(|(f, r)| f.live_axial_force(r, beam_axial[f.element]))
+            .collect();
+        (m2.to_vec(), n)
+    }
+}
+
+/// Per node of a chain of elements (ordered along the member), the mean of the values its
+/// elements give at it: `ends[k]` are element k's values at its first and second node.
+pub fn at_nodes<T>(ends: Vec<[T; 2]>, mean: impl Fn(&[T]) -> T) -> Vec<T> {
+    let mut out = Vec::with_capacity(ends.len() + 1);
+    let mut carried: Option<T> = None;
+    for [first, second] in ends {
+        out.push(match carried.take() {
+            Some(c) => mean(&[c, first]),
+            None => first,
+        });
+        carried = Some(second);
+    }
+    out.extend(carried);
+    out
+}
 /// Rows per hanger: the global translations of its bottom element's two ends.
 const HANGER_ROWS: usize = 6;
 
@@ -134,14 +192,14 @@ const HANGER_ROWS: usize = 6;
 #[derive(Debug, Clone)]
 pub struct Probes {
     /// Of the displacement, in this order: girder U3 at 0.5 L and 0.75 L, the crown nodes'
-    /// U3, [`BEAM_ROWS`] per girder element, the same per rib element (rib 0, then rib 1),
-    /// [`HANGER_ROWS`] per hanger.
+    /// U3, the girder's [`Chain`] rows, each rib's (rib 0, then rib 1), [`HANGER_ROWS`]
+    /// per hanger.
     pub displacement: Vec<Probe>,
     /// Of the acceleration: girder U3 at 0.5 L and 0.75 L, then every girder node's U3.
     pub acceleration: Vec<Probe>,
     crown: usize,
-    girder: Vec<AxialStrain>,
-    ribs: Vec<AxialStrain>,
+    girder: Chain,
+    ribs: Vec<Chain>,
     /// Per hanger: its bottom element and that element's dead-load end displacements.
     hangers: Vec<(usize, cable::Vec6)>,
 }
@@ -166,16 +224,14 @@ impl Probes {
             .cloned()
             .chain(crown.iter().cloned())
             .collect();
-        let mut beams = |elements: &mut dyn Iterator<Item = &usize>| -> Vec<AxialStrain> {
-            elements
+        let mut chain = |elements: &[usize]| -> Chain {
+            let m2 = Self::nodal_m2(model, elements);
+            let nodes = m2.len();
+            displacement.extend(m2);
+            let elements = elements
+                .iter()
                 .map(|&element| {
                     let b = &model.beams[element];
-                    let mid = BeamShape::at(0.5, b.length);
-                    displacement.push(Probe::of_beam(
-                        model,
-                        element,
-                        &(b.section.e * b.section.i_y * mid.w_xx),
-                    ));
                     let points = std::array::from_fn(|g| {
                         let (xi, w) = gauss_01(3)[g];
                         let s = BeamShape::at(xi, b.length);
@@ -190,10 +246,11 @@ impl Probes {
                         points,
                     }
                 })
-                .collect()
+                .collect();
+            Chain { nodes, elements }
         };
-        let girder = beams(&mut model.girder_elements.iter());
-        let ribs = beams(&mut model.rib_elements.iter().flatten());
+        let girder = chain(&model.girder_elements);
+        let ribs = model.rib_elements.iter().map(|r| chain(r)).collect();
         let hangers = model
             .hangers
             .iter()
@@ -222,6 +279,26 @@ impl Probes {
         }
     }
 
+    /// M2 at the nodes of a chain of elements (ordered along the member): at each node the
+    /// mean of its elements' EI w″ there, w the element's cubic in its local axes (an end
+    /// node: its one element's). The moment has a kink at every node where a hanger pulls
+    /// (and there it peaks), which a value inside the elements would cut short by the shear
+    /// times the distance; at a node the cubic's curvature misses only the fixed-end moment
+    /// of the loads on its elements (of order p ℓ²/12, ℓ the element length).
+    fn nodal_m2(model: &Model, elements: &[usize]) -> Vec<Probe> {
+        let ends = elements
+            .iter()
+            .map(|&e| {
+                let b = &model.beams[e];
+                [0.0, 1.0].map(|xi| {
+                    let w_xx = BeamShape::at(xi, b.length).w_xx;
+                    Probe::of_beam(model, e, &(b.section.e * b.section.i_y * w_xx))
+                })
+            })
+            .collect();
+        at_nodes(ends, Probe::mean)
+    }
+
     /// The values of `probes` at the equation vector `q`.
     pub fn read(probes: &[Probe], q: &[f64]) -> Vec<f64> {
         probes.iter().map(|p| p.read(q)).collect()
@@ -240,17 +317,17 @@ impl Probes {
     ) -> Sample {
         let model = &bridge.model;
         let beam_axial = &bridge.dead.solution.state.beam_axial;
-        let (girder_rows, rest) = d[2 + self.crown..].split_at(BEAM_ROWS * self.girder.len());
-        let (rib_rows, hanger_rows) = rest.split_at(BEAM_ROWS * self.ribs.len());
-        let beams = |facts: &[AxialStrain], rows: &[f64]| -> (Vec<f64>, Vec<f64>) {
-            facts
-                .iter()
-                .zip(rows.chunks_exact(BEAM_ROWS))
-                .map(|(f, r)| (r[0], f.live_axial_force(&r[1..], beam_axial[f.element])))
-                .unzip()
-        };
-        let (girder_m2, girder_n) = beams(&self.girder, girder_rows);
-        let (rib_m2, rib_n) = beams(&self.ribs, rib_rows);
+        let (girder_rows, mut rest) = d[2 + self.crown..].split_at(self.girder.rows());
+        let (girder_m2, girder_n) = self.girder.forces(girder_rows, beam_axial);
+        let (mut rib_m2, mut rib_n) = (Vec::new(), Vec::new());
+        for rib in &self.ribs {
+            let (rows, after) = rest.split_at(rib.rows());
+            let (m2, n) = rib.forces(rows, beam_axial);
+            rib_m2.extend(m2);
+            rib_n.extend(n);
+            rest = after;
+        }
+        let hanger_rows = rest;
         let hanger_n = self
             .hangers
             .iter()
@@ -304,18 +381,40 @@ pub fn measure(bridge: &PrestressedBridge, u: &[f64], a: &[f64], time: f64, fron
     )
 }
 
-/// X1 of the midpoint of every girder element, then every rib element (rib 0, rib 1), for
-/// plotting the distributions.
-pub fn element_stations(bridge: &PrestressedBridge) -> (Vec<f64>, Vec<f64>) {
+/// The X1 stations of the recorded fields, for plotting the distributions.
+#[derive(Debug, Clone, Default)]
+pub struct Stations {
+    /// Every girder element's midpoint (its axial force).
+    pub girder_elements: Vec<f64>,
+    /// Every girder node (its M2).
+    pub girder_nodes: Vec<f64>,
+    /// Every rib element's midpoint, rib 0 then rib 1.
+    pub rib_elements: Vec<f64>,
+    /// Every rib node, rib 0 then rib 1.
+    pub rib_nodes: Vec<f64>,
+}
+
+/// Where [`Sample`]'s fields are recorded.
+pub fn stations(bridge: &PrestressedBridge) -> Stations {
     let model = &bridge.model;
+    let x = |n: usize| model.nodes[n].position.x;
     let mid = |e: &usize| {
         let n = model.beams[*e].nodes;
-        0.5 * (model.nodes[n[0]].position.x + model.nodes[n[1]].position.x)
+        0.5 * (x(n[0]) + x(n[1]))
     };
-    (
-        model.girder_elements.iter().map(mid).collect(),
-        model.rib_elements.iter().flatten().map(mid).collect(),
-    )
+    let nodes = |elements: &[usize]| {
+        let ends = elements
+            .iter()
+            .map(|&e| model.beams[e].nodes.map(x))
+            .collect();
+        at_nodes(ends, |v: &[f64]| v[0])
+    };
+    Stations {
+        girder_elements: model.girder_elements.iter().map(mid).collect(),
+        girder_nodes: nodes(&model.girder_elements),
+        rib_elements: model.rib_elements.iter().flatten().map(mid).collect(),
+        rib_nodes: model.rib_elements.iter().flat_map(|r| nodes(r)).collect(),
+    }
 }
 
 /// The header of [`history_csv`].

@@ -2,6 +2,7 @@
 //! a live strip load.
 
 use super::prestressed::PrestressedBridge;
+use super::responses;
 use crate::assembly::{Assembler, StructuralState};
 use crate::elements::beam;
 use crate::error::Result;
@@ -68,18 +69,15 @@ pub fn element_near(model: &Model, elements: &[usize], x: f64) -> Option<usize> 
 /// two elements' values are averaged. End forces in equilibrium give the nodal moments
 /// exactly for the computed nodal displacements, unlike the cubic's curvature EI w''.
 pub fn member_m2(model: &Model, forces: &[beam::Vec12], elements: &[usize]) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(elements.len() + 1);
-    let mut carried: Option<f64> = None;
-    for &e in elements {
-        let f = &forces[e];
-        let x0 = model.nodes[model.beams[e].nodes[0]].position.x;
-        out.push((x0, carried.map_or(f[4], |c| 0.5 * (c + f[4]))));
-        carried = Some(-f[10]);
-    }
-    if let (Some(c), Some(&e)) = (carried, elements.last()) {
-        out.push((model.nodes[model.beams[e].nodes[1]].position.x, c));
-    }
-    out
+    let x = |n: usize| model.nodes[n].position.x;
+    let ends = elements
+        .iter()
+        .map(|&e| {
+            let (f, n) = (&forces[e], model.beams[e].nodes);
+            [(x(n[0]), f[4]), (x(n[1]), -f[10])]
+        })
+        .collect();
+    responses::at_nodes(ends, |v: &[(f64, f64)]| (v[0].0, 0.5 * (v[0].1 + v[1].1)))
 }
 
 /// Largest |M2| along a chain of elements.

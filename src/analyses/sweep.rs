@@ -283,7 +283,7 @@ pub fn run_case_with(
 }
 
 /// The CSV header of [`csv_line`].
-pub const CSV_HEADER: &str = "scenario,sets,model,theta,speed_mps,kmh,lp_ratio,alpha,status,daf_girder_u3_0.50,daf_girder_u3_0.75,daf_arch_u3_crown,daf_girder_m2_max,daf_girder_n_max,daf_arch_m2_max,daf_arch_n_max,daf_hanger_n_max,daf_hanger_dn_max,steps,dt_s,wall_s,method,modes";
+pub const CSV_HEADER: &str = "scenario,sets,model,theta,speed_mps,kmh,lp_ratio,alpha,status,daf_girder_u3_0.50,daf_girder_u3_0.75,daf_arch_u3_crown,daf_girder_m2_max,daf_girder_n_max,daf_arch_m2_max,daf_arch_n_max,daf_hanger_n_max,daf_hanger_dn_max,daf_hanger_n_per_hanger_max,daf_hanger_dn_per_hanger_max,steps,dt_s,wall_s,method,modes";
 
 /// One CSV line of a row (empty fields where a value is missing).
 pub fn csv_line(r: &Row) -> String {
@@ -308,6 +308,8 @@ pub fn csv_line(r: &Row) -> String {
         o(d.arch_n_max),
         o(d.hanger_n_max),
         o(d.hanger_dn_max),
+        o(d.hanger_n_per_hanger_max),
+        o(d.hanger_dn_per_hanger_max),
         r.steps.to_string(),
         format!("{:.6}", r.dt_s),
         format!("{:.4}", r.wall_s),

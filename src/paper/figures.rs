@@ -311,11 +311,13 @@ fn arch_m2(o: &Outcome) -> Option<f64> {
 fn arch_n(o: &Outcome) -> Option<f64> {
     o.daf.arch_n_max
 }
+/// The largest per-hanger DAF on the total force (the paper's Φ^SH of Figs. 9 and 13).
 fn hanger_total(o: &Outcome) -> Option<f64> {
-    o.daf.hanger_n_max
+    o.daf.hanger_n_per_hanger_max
 }
+/// The largest per-hanger DAF on the force increment.
 fn hanger_increment(o: &Outcome) -> Option<f64> {
-    o.daf.hanger_dn_max
+    o.daf.hanger_dn_per_hanger_max
 }
 
 fn fig4(r: &Results) -> Figure {
@@ -679,7 +681,7 @@ fn half<T: Clone>(v: &[T]) -> Vec<T> {
 fn girder_m2_dist(o: &Outcome) -> Vec<(f64, f64)> {
     o.distributions
         .as_ref()
-        .map_or(Vec::new(), |d| pairs(&d.girder_x, &d.girder_m2))
+        .map_or(Vec::new(), |d| pairs(&d.girder_nodes_x, &d.girder_m2))
 }
 fn girder_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
     o.distributions
@@ -687,9 +689,9 @@ fn girder_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
         .map_or(Vec::new(), |d| pairs(&d.girder_x, &d.girder_n))
 }
 fn rib_m2_dist(o: &Outcome) -> Vec<(f64, f64)> {
-    o.distributions
-        .as_ref()
-        .map_or(Vec::new(), |d| pairs(&half(&d.rib_x), &half(&d.rib_m2)))
+    o.distributions.as_ref().map_or(Vec::new(), |d| {
+        pairs(&half(&d.rib_nodes_x), &half(&d.rib_m2))
+    })
 }
 fn rib_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
     o.distributions
@@ -913,11 +915,19 @@ pub fn draw_all(plan: &Plan, r: &Results, dir: &Path) -> Result<Vec<Figure>, Err
         ),
         (
             "fig13_hangers_force",
-            "Fig. 13: influence of the number of hangers m on the largest hanger-force DAF (εF = 0.15, εA = 1.5)",
+            "Fig. 13: influence of the number of hangers m on the largest per-hanger DAF of the hanger force (εF = 0.15, εA = 1.5)",
             &m_values,
             &[
-                ("total force (paper's Φ^SH)", "DAF [-]", hanger_total),
-                ("force increment", "DAF [-]", hanger_increment),
+                (
+                    "total force, largest per hanger (paper's Φ^SH)",
+                    "DAF [-]",
+                    hanger_total,
+                ),
+                (
+                    "force increment, largest per hanger",
+                    "DAF [-]",
+                    hanger_increment,
+                ),
             ],
             &PARAM_MODELS,
             "εF = 0.15, εA = 1.5; α axis: the first m's f1",

@@ -75,6 +75,73 @@ fn pct(reference: Option<f64>, x: Option<f64>) -> Option<f64> {
     }
 }
 
+/// How the per-hanger DAF on the total force (paper Fig. 9) depends on the hanger's dead
+/// force N_0: hanger by hanger (plane X2 = −B/2) of MFM at ϑ, N_0, Φ^N, Φ^ΔN and Φ^N were
+/// N_0 doubled, (Φ^N N_st + N_0) / (N_st + N_0) with N_st its largest quasi-static force (the
+/// live part unchanged, as in the linearised model).
+fn hanger_sensitivity(w: &mut String, r: &Results, plan: &Plan, theta: Option<f64>) {
+    let Some(t) = theta else { return };
+    let Some(d) = ok(r.get(&plan.fig5(MassModel::Mfm, t))).and_then(|o| o.distributions.as_ref())
+    else {
+        return;
+    };
+    let dead = &r.base.bridge.dead.hanger_forces;
+    let per_plane = d.hanger_n.len() / 2;
+    let _ = writeln!(
+        w,
+        "How much the per-hanger measure owes to the small dead forces next to the knuckles \
+         (MFM, ϑ = {t}, plane X2 = −B/2): Φ^N_i = max_t N_i / max_pos N_i,st tends to the \
+         increment's Φ^ΔN_i as the dead force N_0,i falls, so the largest per-hanger DAF is that \
+         of the hanger with the least dead force. The last column is Φ^N_i were N_0,i doubled, \
+         (Φ^N_i N_i,st + N_0,i) / (N_i,st + N_0,i), the live part kept:\n"
+    );
+    let _ = writeln!(
+        w,
+        "| hanger | X1 [m] | N_0 [kN] | Φ^N | Φ^ΔN | Φ^N, N_0 doubled |"
+    );
+    let _ = writeln!(w, "|---|---|---|---|---|---|");
+    let doubled = |i: usize| {
+        let (n0, st) = (dead[i], d.hanger_n_static[i]);
+        d.hanger_n[i].map(|phi| (phi * st + n0) / (st + n0))
+    };
+    for (i, h) in r.base.bridge.model.hangers[..per_plane].iter().enumerate() {
+        let _ = writeln!(
+            w,
+            "| {} | {:.2} | {:.0} | {} | {} | {} |",
+            i + 1,
+            h.x1,
+            dead[i] / 1e3,
+            f2(d.hanger_n[i]),
+            f2(d.hanger_dn[i]),
+            f2(doubled(i))
+        );
+    }
+    let plane = &d.hanger_n[..per_plane];
+    let order = |a: &usize, b: &usize| {
+        let v = |i: &usize| plane[*i].unwrap_or(f64::NEG_INFINITY);
+        v(a).total_cmp(&v(b))
+    };
+    let Some(k) = (0..per_plane).max_by(order) else {
+        return;
+    };
+    let other = (0..per_plane).filter(|&i| i != k).max_by(order);
+    let _ = writeln!(
+        w,
+        "\nThe largest, {} at hanger {} ({:.0} kN dead), would be {} with its dead force doubled; \
+         the largest of the other hangers' is {}{}.\n",
+        f2(plane[k]),
+        k + 1,
+        dead[k] / 1e3,
+        f2(doubled(k)),
+        f2(other.and_then(|i| plane[i])),
+        other.map_or(String::new(), |i| format!(
+            " (hanger {}, {:.0} kN dead)",
+            i + 1,
+            dead[i] / 1e3
+        ))
+    );
+}
+
 /// The smallest and largest value over ϑ and where the largest is.
 fn range(
     r: &Results,
@@ -426,12 +493,19 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         "![Fig. 7](fig07_girder_distributions.png)\n\n![Fig. 8](fig08_arch_distributions.png)\n\n![Fig. 9](fig09_hanger_distributions.png)\n"
     );
     type V = fn(&Outcome) -> Option<f64>;
-    let q: [(&str, V); 5] = [
+    let q: [(&str, V); 6] = [
         ("girder M2", |o| o.daf.girder_m2_max),
         ("arch M2", |o| o.daf.arch_m2_max),
         ("girder N", |o| o.daf.girder_n_max),
         ("arch N", |o| o.daf.arch_n_max),
-        ("hanger force (total)", |o| o.daf.hanger_n_max),
+        (
+            "hanger force (total), largest per-hanger DAF (the paper's measure)",
+            |o| o.daf.hanger_n_per_hanger_max,
+        ),
+        (
+            "hanger force (total), largest force over largest static",
+            |o| o.daf.hanger_n_max,
+        ),
     ];
     let best = |m: MassModel, v: V| -> Option<(f64, f64)> {
         plan.high_thetas
@@ -500,25 +574,29 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         w,
         "\nThe paper's \"[28.69/27.5] or [24.21/22.88] for the MFM and SA\" is ambiguous (girder/arch per model, or MFM/SA per member); both readings are listed.\n"
     );
-    let hangers: Vec<String> = MODELS
-        .iter()
-        .map(|&m| {
-            best(m, q[4].1).map_or(format!("{} div.", m.name().to_uppercase()), |(x, t)| {
-                format!("{} {x:.2} (ϑ = {t})", m.name().to_uppercase())
+    let largest = |v: V| -> String {
+        MODELS
+            .iter()
+            .map(|&m| {
+                best(m, v).map_or(format!("{} div.", m.name().to_uppercase()), |(x, t)| {
+                    format!("{} {x:.2} (ϑ = {t})", m.name().to_uppercase())
+                })
             })
-        })
-        .collect();
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let _ = writeln!(
         w,
-        "**Largest hanger DAF (total force, the paper's measure): paper 1.49; ours {}.** MFM, SA and \
-         the stable NSA stay near 1.1-1.5: the live increment is small beside the post-tensioning \
-         (the end hanger carries 4388 kN dead, hanger 2 only 245 kN, which is where the larger \
-         ratios sit); the paper does not give its hangers' dead forces, so its 1.49 cannot be traced. \
-         NSA-C's values above ϑ ≈ 0.55 (here and in every force above) belong to a bridge past the \
-         centripetal stability limit of its frozen tangent during the transit: bounded, but not \
-         design values.\n",
-        hangers.join(", ")
+        "**Largest hanger DAF on the total force, as the paper measures it (the largest of the \
+         per-hanger DAFs of Fig. 9): paper 1.49; ours {}.** The ratio of the largest force over all \
+         hangers to the largest quasi-static one is far smaller: {}, since the hangers that carry \
+         the largest forces carry mostly post-tensioning. NSA-C's values above ϑ ≈ 0.55 (here and \
+         in every force above) belong to a bridge past the centripetal stability limit of its \
+         frozen tangent during the transit: bounded, but not design values.\n",
+        largest(q[4].1),
+        largest(q[5].1)
     );
+    hanger_sensitivity(w, r, plan, best(MassModel::Mfm, q[4].1).map(|(_, t)| t));
     let _ = writeln!(
         w,
         "**Girder versus arch bending (paper: the girder's M2 DAF exceeds the arch's by 44 %, 45 %, 47 % for MFM, SA, NSA).** Ours, (Φ_M2G − Φ_M2A)/Φ_M2G at the speed of the girder's largest:\n"
@@ -725,7 +803,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         &|i, m, t| plan.fig13(m, t, plan.hangers[i]),
         &[
             ("hanger", q[4].1),
-            ("hanger Δ", |o| o.daf.hanger_dn_max),
+            ("hanger Δ", |o| o.daf.hanger_dn_per_hanger_max),
             ("girder M2", q[0].1),
         ],
     );
@@ -733,7 +811,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
         w,
         "The paper: more hangers reduce the DAFs of hanger force and girder moment, mostly at high \
          speeds; at low speeds m hardly matters. The paper's Figs. 13 and 14 are read here as the \
-         largest DAF versus ϑ per m (their text also speaks of a distribution along the girder; the \
+         largest DAF versus ϑ per m, for the hangers the largest per-hanger DAF as in Fig. 9 (their text also speaks of a distribution along the girder; the \
          distributions of every passage are in the cache and in Figs. 7-9 for paper-300).\n"
     );
     let bad_m: Vec<String> = plan
@@ -764,7 +842,7 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     let _ = writeln!(w, "## What is not reproduced, and why\n");
     let _ = writeln!(
         w,
-        "- The speed scale: the paper's ϑ axis cannot be matched literally (spec \"Calibration\"); its curves look ~2.2× stretched against ours.\n- The paper's NSA at ϑ ≥ 0.76 (ours diverges there on the literal scale; NSA-C is shown beside it).\n- The 1.012 Hz mode (no such mode in this bridge).\n- The hanger DAF 1.49 (ours ≈ 1.1 on the total force; the dead share of the hangers is not given by the paper).\n- εF = 0.05 and, with εF = 0.15 and εA = 1.5, m = 19 and 23: with the spec's sections their zero configurations need compressed hangers, so they have no stable dead-load state (see above)."
+        "- The speed scale: the paper's ϑ axis cannot be matched literally (spec \"Calibration\"); its curves look ~2.2× stretched against ours.\n- The paper's NSA at ϑ ≥ 0.76 (ours diverges there on the literal scale; NSA-C is shown beside it).\n- The 1.012 Hz mode (no such mode in this bridge).\n- εF = 0.05 and, with εF = 0.15 and εA = 1.5, m = 19 and 23: with the spec's sections their zero configurations need compressed hangers, so they have no stable dead-load state (see above)."
     );
     s
 }
