@@ -434,7 +434,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: KeyKind::Int { min: 1, max: 64 },
         unit: "-",
         meaning: "girder elements per hanger panel Δ",
-        default: "8",
+        default: "4",
     },
     KeySpec {
         key: "mesh.arch_per_panel",
