@@ -241,8 +241,9 @@ fn the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds() {
     // Fig. 5's whole-span strip, ϑ = 0.38 … 2.66 every 0.19, the reduced model at its
     // default cut-off against the direct linearised solver: every recorded DAF (displacements,
     // girder and rib M2 and N, hanger forces) within 0.5 % for MFM at every speed and for
-    // SA, NSA and NSA-C wherever the loaded bridge is stable, except SA at ϑ ≥ 2.47 (over
-    // 770 m/s, printed: the cut-off's levels stop short of what it excites there). Past the
+    // SA, NSA and NSA-C wherever the loaded bridge is stable, except SA at ϑ = 2.66 (833
+    // m/s, printed: rib M2 +1.8 %, the cut-off's levels stop short of what it excites
+    // there; see reduced::MASS_CROSSING_MULTIPLE). Past the
     // moving mass's stability limit (ϑ = 0.546 here) NSA and NSA-C report the limit and no
     // DAF, with either solver.
     use rayon::prelude::*;
@@ -290,7 +291,7 @@ fn the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds() {
                 |w, (n, x)| if x.abs() > w.1.abs() { (n, x) } else { w },
             );
         println!("{label}: largest {} {:+.3} %", worst.0, 100.0 * worst.1);
-        let excepted = *model == MassModel::Sa && *theta > 2.4;
+        let excepted = *model == MassModel::Sa && *theta > 2.6;
         if worst.1.abs() >= 5e-3 && !excepted {
             failures.push(format!("{label}: {} {:+.3} %", worst.0, 100.0 * worst.1));
         }

@@ -67,6 +67,14 @@ pub const DEFAULT_CUTOFF_OVER_SIXTH: f64 = 6.0;
 /// 1.0 % at 4.76 Hz, 0.02 % at 15 Hz.
 pub const CROSSING_MULTIPLE: f64 = 6.5;
 
+/// [`CROSSING_MULTIPLE`] for a load that carries a moving mass (its inertia and the mass
+/// flux at its ends respond higher). Measured on paper-300, SA, whole-span strip, rib M2
+/// DAF recorded at the nodes, against the direct linearised solver: at ϑ = 2.28 it is
+/// +4.58 % off at 19 Hz (6.5 c/L's level), 0.00 % at 38 Hz; at ϑ = 2.47, +6.42 % and
+/// +0.27 %; at ϑ = 2.66, +5.49 % and +1.8 % (still short: the test excepts it). At
+/// ϑ = 0.38 both multiples give the base level.
+pub const MASS_CROSSING_MULTIPLE: f64 = 10.0;
+
 /// The largest cut-off accepted, Hz.
 pub const MAX_CUTOFF_HZ: f64 = 1e6;
 
@@ -82,7 +90,8 @@ pub const RECOVERY_BLOCK: usize = 32;
 
 /// The cut-off of a run on a span of `span` m: `run.modal_cutoff_hz`, or the lowest of
 /// [`DEFAULT_CUTOFF_OVER_SIXTH`] f6 × 2^k (k = 0, 1, …) that reaches
-/// [`CROSSING_MULTIPLE`] c/L: a few levels, each reduced model built once per bridge.
+/// [`CROSSING_MULTIPLE`] c/L ([`MASS_CROSSING_MULTIPLE`] c/L for a moving mass): a few
+/// levels, each reduced model built once per bridge.
 /// The convective ∂λ/∂t point terms at the strip's ends (NSA) start one level up: at the
 /// base level NSA's hanger force DAF on paper-300 at ϑ = 0.38 is 0.54 % off the direct
 /// solver's, 0.02 % at the next (NSA-C, without them, 0.10 % at the base level).
@@ -94,7 +103,12 @@ pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule, span: f64) -> f64
             1.0
         };
         let base = point_terms * DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
-        let needed = CROSSING_MULTIPLE * settings.load.speed() / span;
+        let multiple = if settings.load.terms().moves_mass() {
+            MASS_CROSSING_MULTIPLE
+        } else {
+            CROSSING_MULTIPLE
+        };
+        let needed = multiple * settings.load.speed() / span;
         let mut cutoff = base;
         // A speed past any bridge's (the speed itself is checked later) stays at the base.
         while cutoff < needed && cutoff < MAX_CUTOFF_HZ / 2.0 && needed.is_finite() {
