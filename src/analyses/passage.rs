@@ -15,6 +15,9 @@ use crate::solvers::transient::{
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
 
+/// The slot of one cut-off's reduced model: empty until built, locked while it is built.
+type Built = Arc<Mutex<Option<Arc<ReducedModel>>>>;
+
 /// The modes a passage needs: the step rule's periods, f1 for α, and the frequencies the
 /// spectrum's peaks are matched to.
 #[derive(Debug, Clone)]
@@ -25,9 +28,9 @@ pub struct ModalFacts {
     pub rule: StepRule,
     /// First vertical frequency f1, Hz.
     pub first_vertical_hz: f64,
-    /// The reduced models built so far, one per cut-off (shared by the clones, so a sweep
-    /// builds each once).
-    reduced: Arc<Mutex<Vec<Arc<ReducedModel>>>>,
+    /// The reduced models asked for so far, one slot per cut-off (shared by the clones, so
+    /// a sweep builds each once).
+    reduced: Arc<Mutex<Vec<(f64, Built)>>>,
 }
 
 impl ModalFacts {
@@ -67,14 +70,26 @@ impl ModalFacts {
         cutoff_hz: f64,
     ) -> Result<Arc<ReducedModel>, Error> {
         reduced::check_cutoff(cutoff_hz)?;
-        // Held while a model is built, so that parallel cases wait for it.
-        let mut built = self.reduced.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(m) = built.iter().find(|m| m.cutoff_hz == cutoff_hz) {
+        let slot = {
+            let mut slots = self.reduced.lock().unwrap_or_else(|e| e.into_inner());
+            match slots.iter().find(|(c, _)| *c == cutoff_hz) {
+                Some((_, slot)) => Arc::clone(slot),
+                None => {
+                    let slot = Built::default();
+                    slots.push((cutoff_hz, Arc::clone(&slot)));
+                    slot
+                }
+            }
+        };
+        // Held while the model is built, so that parallel cases at this cut-off wait for
+        // it while those at another build theirs.
+        let mut model = slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(m) = model.as_ref() {
             return Ok(Arc::clone(m));
         }
-        let model = Arc::new(ReducedModel::new(bridge, cutoff_hz)?);
-        built.push(Arc::clone(&model));
-        Ok(model)
+        let built = Arc::new(ReducedModel::new(bridge, cutoff_hz)?);
+        *model = Some(Arc::clone(&built));
+        Ok(built)
     }
 
     /// The stepper of a run: [`Transient`], or [`ReducedTransient`] on this bridge's
