@@ -47,9 +47,11 @@ use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::track_rows;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
-use faer::prelude::{ReborrowMut, Solve};
-use faer::{Accum, Mat, MatMut, MatRef, Par};
+use faer::prelude::ReborrowMut;
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
 use std::sync::Arc;
@@ -1004,14 +1006,22 @@ impl Loading {
         out
     }
 
-    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`.
+    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`: the whole
+    /// elements' three terms in one pass over the matrix, each entry taking them in order.
     fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
-        for (k, c) in c.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
-                let f = c * f;
-                effective
+        let terms: Vec<(f64, &[f64], &[f64])> = (0..3)
+            .filter_map(|k| {
+                self.whole_sums(model, k)
+                    .map(|(f, hi, lo)| (c[k] * f, hi.as_slice(), lo.as_slice()))
+            })
+            .collect();
+        let r = model.len();
+        for (j, column) in effective.as_mut_slice().chunks_exact_mut(r).enumerate() {
+            let range = j * r..(j + 1) * r;
+            for &(f, hi, lo) in &terms {
+                column
                     .iter_mut()
-                    .zip(hi.iter().zip(lo.iter()))
+                    .zip(hi[range.clone()].iter().zip(&lo[range.clone()]))
                     .for_each(|(e, (h, l))| *e += f * (h - l));
             }
         }
@@ -1060,6 +1070,74 @@ impl Loading {
     }
 }
 
+/// The effective matrix of a moving-mass step and its LU factorisation with partial
+/// pivoting, their storage kept from step to step.
+struct Effective {
+    /// The matrix (modes × modes).
+    matrix: DMatrix<f64>,
+    /// Its factors, in place.
+    lu: Mat<f64>,
+    /// The row permutation and its inverse.
+    forward: Vec<usize>,
+    backward: Vec<usize>,
+    /// The factorisation's and the solve's scratch.
+    scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for Effective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Effective")
+            .field("modes", &self.matrix.nrows())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Effective {
+    fn new(r: usize) -> Self {
+        let scratch = StackReq::any_of(&[
+            partial_pivoting::factor::lu_in_place_scratch::<usize, f64>(
+                r,
+                r,
+                Par::Seq,
+                Default::default(),
+            ),
+            partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(r, 1, Par::Seq),
+        ]);
+        Self {
+            matrix: DMatrix::zeros(r, r),
+            lu: Mat::zeros(r, r),
+            forward: vec![0; r],
+            backward: vec![0; r],
+            scratch: MemBuffer::new(scratch),
+        }
+    }
+
+    /// Solves [`Self::matrix`] x = `rhs` in place by LU with partial pivoting, on one
+    /// thread (the matrix is small; a sweep runs its passages in parallel).
+    fn solve(&mut self, rhs: &mut [f64]) {
+        self.lu.copy_from(view(&self.matrix));
+        let stack = MemStack::new(&mut self.scratch);
+        let (_, perm) = partial_pivoting::factor::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.forward,
+            &mut self.backward,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        let r = rhs.len();
+        partial_pivoting::solve::solve_in_place_with_conj(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, r, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+    }
+}
+
 /// Steps integrated and not yet recorded (column-major blocks, one column per step).
 #[derive(Debug, Default)]
 struct Pending {
@@ -1096,6 +1174,8 @@ pub struct ReducedTransient {
     steps: usize,
     pending: Pending,
     growth: Growth,
+    /// The moving mass's effective matrix (unused without one).
+    effective: Effective,
 }
 
 impl ReducedTransient {
@@ -1162,6 +1242,7 @@ impl ReducedTransient {
             steps: 0,
             pending: Pending::default(),
             growth,
+            effective: Effective::new(r),
         })
     }
 
@@ -1298,11 +1379,12 @@ impl ReducedTransient {
         }
         let correction = if loading.moves_mass() {
             residual -= loading.interaction(&m, [&am, &vm, &qm]);
-            let mut effective = DMatrix::from_diagonal(&diagonal);
-            loading.add_effective(&m, &mut effective, [c_m, c_c, c_k]);
-            let lu = Mat::from_fn(r, r, |i, j| effective[(i, j)]).partial_piv_lu();
-            let x = lu.solve(faer::ColRef::from_slice(residual.as_slice()));
-            let x = DVector::from_iterator(r, x.iter().copied());
+            let effective = &mut self.effective;
+            effective.matrix.fill(0.0);
+            effective.matrix.set_diagonal(&diagonal);
+            loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k]);
+            let mut x = residual;
+            effective.solve(x.as_mut_slice());
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(SolverError::Diverged {
                     time: t_next,
