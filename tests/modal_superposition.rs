@@ -8,12 +8,14 @@ mod moving_load_series;
 use moving_load_series::moving_force_midspan_daf;
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
+use tiedarch::analyses::passage;
+use tiedarch::analyses::responses::Sample;
 use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
 use tiedarch::solvers::reduced::{RECOVERY_BLOCK, ReducedModel, ReducedTransient};
-use tiedarch::solvers::transient::{StepOutcome, TransientSettings};
+use tiedarch::solvers::transient::{Recording, StepOutcome, TransientSettings};
 
 fn beam(sets: &[&str]) -> Variant {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -218,4 +220,60 @@ fn a_diverging_modal_run_stops_at_the_failing_step_with_every_step_before_it_rec
         record.time,
         record.dt
     );
+}
+
+#[test]
+fn recording_the_probes_alone_gives_the_same_scalar_responses_and_dafs() {
+    // A DAF-versus-speed curve records the scalar probes alone (Recording::Probes): their
+    // histories, quasi-static references and DAFs are those of a run that records
+    // everything, bit for bit, on the reduced and the direct solver alike, with and
+    // without a moving mass; the fields are not recorded, so their DAFs are None.
+    let v = beam(&["load.p=2e4"]);
+    let (speed, _) = v.speed(Speed::Alpha(0.5)).unwrap();
+    let scalars = |s: &Sample| {
+        [
+            s.time,
+            s.front,
+            s.girder_u3_050,
+            s.girder_u3_075,
+            s.girder_a3_050,
+            s.girder_a3_075,
+            s.arch_u3_crown,
+        ]
+    };
+    for method in [Method::Modal, Method::Direct] {
+        for model in [MassModel::Mfm, MassModel::Nsa] {
+            let run = |record: Recording| {
+                let settings = TransientSettings {
+                    method,
+                    record,
+                    ..TransientSettings::strip(&v.bridge, model.terms(), speed, 0.5, true)
+                };
+                passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap()
+            };
+            let (all, probes) = (run(Recording::All), run(Recording::Probes));
+            let name = format!("{} {}", model.name(), method.name());
+            for (a, p) in [
+                (&all.history, &probes.history),
+                (&all.reference, &probes.reference),
+            ] {
+                assert_eq!(a.len(), p.len(), "{name}");
+                for (a, p) in a.iter().zip(p) {
+                    assert_eq!(scalars(a), scalars(p), "{name}");
+                    assert!(!a.girder_m2.is_empty() && p.girder_m2.is_empty(), "{name}");
+                    assert!(p.girder_a3.is_empty() && p.hanger_n.is_empty(), "{name}");
+                }
+            }
+            let (a, p) = (all.dafs.unwrap(), probes.dafs.unwrap());
+            assert_eq!(
+                [a.girder_u3_050, a.girder_u3_075, a.arch_u3_crown],
+                [p.girder_u3_050, p.girder_u3_075, p.arch_u3_crown],
+                "{name}"
+            );
+            assert!(
+                a.girder_m2_max.is_some() && p.girder_m2_max.is_none(),
+                "{name}"
+            );
+        }
+    }
 }

@@ -16,7 +16,7 @@ use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
 use tiedarch::scenario::Method;
 use tiedarch::solvers::linear::multiply;
-use tiedarch::solvers::transient::{StepOutcome, Transient, TransientSettings};
+use tiedarch::solvers::transient::{Recording, StepOutcome, Transient, TransientSettings};
 
 fn beam(sets: &[&str]) -> Variant {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -49,6 +49,7 @@ fn run(v: &Variant, load: MovingLoad) -> PassageResult {
         linearised: true,
         method: s.run.method,
         modal_cutoff_hz: s.run.modal_cutoff_hz,
+        record: Recording::All,
     };
     passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap()
 }

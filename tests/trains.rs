@@ -11,7 +11,7 @@ use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::loads::trains::{HSLM_A, HslmA, Train};
 use tiedarch::scenario::Method;
-use tiedarch::solvers::transient::TransientSettings;
+use tiedarch::solvers::transient::{Recording, TransientSettings};
 
 const G: f64 = 9.81;
 
@@ -196,6 +196,7 @@ fn equal_loads(v: &Variant, count: usize, spacing: f64, speed: f64) -> (f64, f64
         linearised: true,
         method: Method::Direct,
         modal_cutoff_hz: None,
+        record: Recording::All,
     };
     let r = passage::run(Arc::clone(&v.bridge), &v.facts, settings, &|| false).unwrap();
     assert!(r.diverged.is_none(), "{:?}", r.diverged);

@@ -41,6 +41,22 @@ pub struct Sample {
     pub hanger_n: Vec<f64>,
 }
 
+impl Sample {
+    /// Drops the per-node, per-element and per-hanger fields, keeping what
+    /// [`Probes::scalars`] gives.
+    pub fn keep_scalars(&mut self) {
+        *self = Self {
+            girder_a3: Vec::new(),
+            girder_m2: Vec::new(),
+            girder_n: Vec::new(),
+            rib_m2: Vec::new(),
+            rib_n: Vec::new(),
+            hanger_n: Vec::new(),
+            ..std::mem::take(self)
+        };
+    }
+}
+
 /// A linear functional of the equation vector, Σ c · q[equation].
 #[derive(Debug, Clone, Default)]
 pub struct Probe(Vec<(usize, f64)>);
@@ -227,9 +243,38 @@ impl Probes {
         probes.iter().map(|p| p.read(q)).collect()
     }
 
+    /// How many of [`Self::displacement`] (the first ones) the scalar responses read: girder
+    /// U3 at 0.5 L and 0.75 L and the crown nodes' U3.
+    pub fn scalar_rows(&self) -> usize {
+        2 + self.crown
+    }
+
+    /// The scalar responses from the first [`Self::scalar_rows`] values of
+    /// [`Self::displacement`] (`d`, live) and the first two of [`Self::acceleration`] (`a`),
+    /// the fields empty.
+    pub fn scalars(&self, d: &[f64], a: &[f64], time: f64, front: f64) -> Sample {
+        let crown = &d[2..2 + self.crown];
+        let arch_u3_crown = if crown.is_empty() {
+            0.0
+        } else {
+            crown.iter().sum::<f64>() / crown.len() as f64
+        };
+        Sample {
+            time,
+            front,
+            girder_u3_050: d[0],
+            girder_u3_075: d[1],
+            girder_a3_050: a[0],
+            girder_a3_075: a[1],
+            arch_u3_crown,
+            ..Sample::default()
+        }
+    }
+
     /// The responses from the values of [`Self::displacement`] (`d`, live) and of
-    /// [`Self::acceleration`] (`a`): the axial forces through Green's strain of the total
-    /// slopes, the hanger forces through the cable's large-deformation response.
+    /// [`Self::acceleration`] (`a`): the scalars of [`Self::scalars`], the axial forces
+    /// through Green's strain of the total slopes, the hanger forces through the cable's
+    /// large-deformation response.
     pub fn sample(
         &self,
         bridge: &PrestressedBridge,
@@ -240,7 +285,7 @@ impl Probes {
     ) -> Sample {
         let model = &bridge.model;
         let beam_axial = &bridge.dead.solution.state.beam_axial;
-        let (girder_rows, rest) = d[2 + self.crown..].split_at(BEAM_ROWS * self.girder.len());
+        let (girder_rows, rest) = d[self.scalar_rows()..].split_at(BEAM_ROWS * self.girder.len());
         let (rib_rows, hanger_rows) = rest.split_at(BEAM_ROWS * self.ribs.len());
         let beams = |facts: &[AxialStrain], rows: &[f64]| -> (Vec<f64>, Vec<f64>) {
             facts
@@ -267,26 +312,14 @@ impl Probes {
                 .axial_force
             })
             .collect();
-        let crown = &d[2..2 + self.crown];
-        let arch_u3_crown = if crown.is_empty() {
-            0.0
-        } else {
-            crown.iter().sum::<f64>() / crown.len() as f64
-        };
         Sample {
-            time,
-            front,
-            girder_u3_050: d[0],
-            girder_u3_075: d[1],
-            girder_a3_050: a[0],
-            girder_a3_075: a[1],
             girder_a3: a[2..].to_vec(),
-            arch_u3_crown,
             girder_m2,
             girder_n,
             rib_m2,
             rib_n,
             hanger_n,
+            ..self.scalars(d, a, time, front)
         }
     }
 }

@@ -36,8 +36,8 @@ use super::eigen::{self, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
 use super::linear::dot;
 use super::transient::{
-    Growth, Progress, Record, Schedule, StepOutcome, StepRule, Stepper, TransientSettings,
-    integrator,
+    Growth, Progress, Record, Recording, Schedule, StepOutcome, StepRule, Stepper,
+    TransientSettings, integrator,
 };
 use crate::analyses::modal;
 use crate::analyses::prestressed::PrestressedBridge;
@@ -50,7 +50,6 @@ use crate::loads::moving_strip::track_rows;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
-use faer::prelude::ReborrowMut;
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
@@ -177,8 +176,20 @@ pub struct ReducedModel {
     flexibility: DMatrix<f64>,
     /// Ω⁻² Φᵀ on the columns (modes × columns).
     modal_flexibility: DMatrix<f64>,
-    /// The displacement functionals of the record (the probes', then every girder node's
-    /// U3 for the growth check) over the modes, P Φ (rows × modes).
+    /// The responses every run records: the scalar probes' displacement functionals,
+    /// then every girder node's U3 (the growth check); the scalar accelerations.
+    scalars: Responses,
+    /// The fields only [`Recording::All`] records: the other displacement functionals of
+    /// the probes (elements, hangers); every girder node's acceleration.
+    fields: Responses,
+    /// Rows of [`Self::scalars`] that are the probes' (the rest are the growth check's).
+    scalar_rows: usize,
+}
+
+/// The response matrices of a block of recorded functionals (module docs).
+#[derive(Debug)]
+struct Responses {
+    /// The displacement functionals over the modes, P Φ (rows × modes).
     rows: DMatrix<f64>,
     /// The same over the columns, P (K_T0⁻¹ − Φ Ω⁻² Φᵀ) E (rows × columns).
     residual_rows: DMatrix<f64>,
@@ -191,8 +202,81 @@ pub struct ReducedModel {
     static_sums: DMatrix<f64>,
     /// The acceleration functionals over the modes (rows × modes).
     acceleration_rows: DMatrix<f64>,
-    /// Rows of [`Self::rows`] that are the probes' displacement functionals.
-    probe_rows: usize,
+}
+
+impl Responses {
+    /// The matrices of displacement functionals `rows_of` and acceleration functionals
+    /// `accelerations_of` on the modes `shapes`, the flexibility K_T0⁻¹ E and Ω⁻² Φᵀ E
+    /// on the columns, and the running sums of the unit strip's weight there `weights`
+    /// (columns × track elements + 1).
+    fn new(
+        rows_of: &[&Probe],
+        accelerations_of: &[&Probe],
+        shapes: &DMatrix<f64>,
+        flexibility: &DMatrix<f64>,
+        modal_flexibility: &DMatrix<f64>,
+        weights: &DMatrix<f64>,
+    ) -> Self {
+        let rows = probe_matrix(rows_of, shapes);
+        let static_rows = probe_matrix(rows_of, flexibility);
+        let mut residual_rows = static_rows.clone();
+        mul(
+            view_mut(&mut residual_rows),
+            Accum::Add,
+            view(&(-&rows)),
+            view(modal_flexibility),
+        );
+        let (residual_sums, static_sums) = (&residual_rows * weights, &static_rows * weights);
+        Self {
+            rows,
+            residual_rows,
+            static_rows,
+            residual_sums,
+            static_sums,
+            acceleration_rows: probe_matrix(accelerations_of, shapes),
+        }
+    }
+
+    /// The displacement functionals' values over a block of k steps (rows × k): P Φ Q for
+    /// the modal coordinates `coordinates` (modes × k) plus the static correction of the
+    /// column forces `forces` and `dense` ([`apply_forces`]); and the accelerations' P_a Φ Q̈
+    /// for `accelerations` (modes × k).
+    fn block(
+        &self,
+        weight_columns: usize,
+        coordinates: &[f64],
+        forces: &[ColumnForce],
+        dense: Vec<f64>,
+        accelerations: &[f64],
+    ) -> (Vec<f64>, Vec<f64>) {
+        let k = forces.len();
+        let mut values = product(&self.rows, coordinates, k);
+        apply_forces(
+            &self.residual_sums,
+            &self.residual_rows,
+            weight_columns,
+            forces,
+            dense,
+            &mut values,
+        );
+        let acc = product(&self.acceleration_rows, accelerations, k);
+        (values, acc)
+    }
+
+    /// The quasi-static displacement functionals' values of the column forces `forces`
+    /// (rows × forces).
+    fn quasi_static(&self, weight_columns: usize, forces: &[ColumnForce]) -> Vec<f64> {
+        let mut values = vec![0.0; self.static_rows.nrows() * forces.len()];
+        apply_forces(
+            &self.static_sums,
+            &self.static_rows,
+            weight_columns,
+            forces,
+            Vec::new(),
+            &mut values,
+        );
+        values
+    }
 }
 
 fn mul(out: MatMut<'_, f64>, accum: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64>) {
@@ -206,6 +290,19 @@ fn view(m: &DMatrix<f64>) -> MatRef<'_, f64> {
 fn view_mut(m: &mut DMatrix<f64>) -> MatMut<'_, f64> {
     let (r, c) = (m.nrows(), m.ncols());
     MatMut::from_column_major_slice_mut(m.as_mut_slice(), r, c)
+}
+
+/// `matrix` X for X the column-major `x` of `k` columns.
+fn product(matrix: &DMatrix<f64>, x: &[f64], k: usize) -> Vec<f64> {
+    let (rows, r) = matrix.shape();
+    let mut out = vec![0.0; rows * k];
+    mul(
+        MatMut::from_column_major_slice_mut(&mut out, rows, k),
+        Accum::Replace,
+        view(matrix),
+        MatRef::from_column_major_slice(x, r, k),
+    );
+    out
 }
 
 /// The rows of probes as a dense matrix over the columns of `x` (equations × k): P X.
@@ -462,23 +559,29 @@ impl ReducedModel {
             .solve_mat_in_place(view_mut(&mut flexibility));
         let modal_flexibility = DMatrix::from_fn(r, d, |j, c| shapes[(columns[c], j)] / omega2[j]);
         let probes = &bridge.probes;
-        let node_u3 = &probes.acceleration[2..];
-        let rows_of: Vec<&Probe> = probes.displacement.iter().chain(node_u3).collect();
-        let rows = probe_matrix(&rows_of, &shapes);
-        let static_rows = probe_matrix(&rows_of, &flexibility);
-        let mut residual_rows = static_rows.clone();
-        mul(
-            view_mut(&mut residual_rows),
-            Accum::Add,
-            view(&(-&rows)),
-            view(&modal_flexibility),
-        );
-        let acceleration_rows =
-            probe_matrix(&probes.acceleration.iter().collect::<Vec<_>>(), &shapes);
         let weights = DMatrix::from_fn(d, sums.weight_columns.len(), |c, k| {
             sums.weight_columns[k][c]
         });
-        let (residual_sums, static_sums) = (&residual_rows * &weights, &static_rows * &weights);
+        let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>| {
+            Responses::new(
+                &rows_of,
+                &accelerations_of,
+                &shapes,
+                &flexibility,
+                &modal_flexibility,
+                &weights,
+            )
+        };
+        let s = probes.scalar_rows();
+        let (scalar_accelerations, node_u3) = probes.acceleration.split_at(2);
+        let scalars = responses(
+            probes.displacement[..s].iter().chain(node_u3).collect(),
+            scalar_accelerations.iter().collect(),
+        );
+        let fields = responses(
+            probes.displacement[s..].iter().collect(),
+            node_u3.iter().collect(),
+        );
         Ok(Self {
             cutoff_hz,
             modes_below_cutoff: participation.len(),
@@ -492,13 +595,9 @@ impl ReducedModel {
             weight_columns: weighed.len(),
             flexibility,
             modal_flexibility,
-            rows,
-            residual_rows,
-            static_rows,
-            residual_sums,
-            static_sums,
-            acceleration_rows,
-            probe_rows: probes.displacement.len(),
+            scalars,
+            fields,
+            scalar_rows: s,
         })
     }
 
@@ -748,9 +847,8 @@ impl ReducedModel {
     /// matrices.
     fn growth(&self, load: &MovingLoad, end_time: f64) -> Growth {
         let weight = load.weight_only();
-        let nodes = self
-            .static_rows
-            .rows(self.probe_rows, self.static_rows.nrows() - self.probe_rows);
+        let statics = &self.scalars.static_rows;
+        let nodes = statics.rows(self.scalar_rows, statics.nrows() - self.scalar_rows);
         Growth::over_positions(load, end_time, |t| {
             let mut f = vec![0.0; self.columns()];
             self.loading(&weight, t).weight.add_to(self, &mut f);
@@ -760,38 +858,96 @@ impl ReducedModel {
     }
 
     /// The quasi-static responses of `load`'s weight with its front at c t for each of
-    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight.
+    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight, those of `record`.
     pub fn quasi_static(
         &self,
         bridge: &PrestressedBridge,
         load: &MovingLoad,
         times: &[f64],
+        record: Recording,
     ) -> Vec<Sample> {
         let weight = load.weight_only();
-        let rows = self.static_rows.nrows();
         let forces: Vec<ColumnForce> = times
             .iter()
             .map(|&t| self.loading(&weight, t).weight)
             .collect();
-        let mut values = vec![0.0; rows * times.len()];
-        apply_forces(
-            &self.static_sums,
-            &self.static_rows,
-            self.weight_columns,
-            &forces,
-            Vec::new(),
-            &mut values,
-        );
+        let scalars = self.scalars.quasi_static(self.weight_columns, &forces);
+        let fields = (record == Recording::All)
+            .then(|| self.fields.quasi_static(self.weight_columns, &forces));
         let zero = vec![0.0; bridge.probes.acceleration.len()];
-        values
-            .chunks_exact(rows)
-            .zip(times)
-            .map(|(v, &t)| {
-                bridge
-                    .probes
-                    .sample(bridge, &v[..self.probe_rows], &zero, t, load.front(t))
-            })
-            .collect()
+        let (zero, zero_fields) = zero.split_at(2);
+        let mut samples = Vec::with_capacity(times.len());
+        let Ok(()) = self.each_step(&scalars, zero, fields.as_deref(), zero_fields, |d, a, _| {
+            let t = times[samples.len()];
+            samples.push(self.sample(bridge, d, a, t, load.front(t)));
+            Ok::<(), std::convert::Infallible>(())
+        });
+        samples
+    }
+
+    /// Calls `f` with the recorded values of every step of a block, in order: the
+    /// displacement functionals (the probes' alone without the `fields`), the
+    /// accelerations, and the girder nodes' U3 (the growth check), from the values of
+    /// [`Self::scalars`] and [`Self::fields`] (displacements and accelerations, rows ×
+    /// steps; `accelerations` and `field_accelerations` may be one zero column for all).
+    fn each_step<E>(
+        &self,
+        scalars: &[f64],
+        accelerations: &[f64],
+        fields: Option<&[f64]>,
+        field_accelerations: &[f64],
+        mut f: impl FnMut(&[f64], &[f64], &[f64]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let (rows, s) = (self.scalars.rows.nrows(), self.scalar_rows);
+        let a_rows = self.scalars.acceleration_rows.nrows();
+        let (f_rows, fa_rows) = (
+            self.fields.rows.nrows(),
+            self.fields.acceleration_rows.nrows(),
+        );
+        let column = |values: &[f64], n: usize, j: usize| -> std::ops::Range<usize> {
+            if values.len() == n {
+                0..n
+            } else {
+                j * n..(j + 1) * n
+            }
+        };
+        let (mut d, mut a) = (Vec::new(), Vec::new());
+        for (j, v) in scalars.chunks_exact(rows).enumerate() {
+            let acc = &accelerations[column(accelerations, a_rows, j)];
+            match fields {
+                Some(fields) => {
+                    d.clear();
+                    d.extend_from_slice(&v[..s]);
+                    d.extend_from_slice(&fields[j * f_rows..(j + 1) * f_rows]);
+                    a.clear();
+                    a.extend_from_slice(acc);
+                    a.extend_from_slice(
+                        &field_accelerations[column(field_accelerations, fa_rows, j)],
+                    );
+                    f(&d, &a, &v[s..])?;
+                }
+                None => f(&v[..s], acc, &v[s..])?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The sample of the values `d` and `a` of [`Self::each_step`]: every response where
+    /// they hold the fields, the scalars alone where not.
+    fn sample(
+        &self,
+        bridge: &PrestressedBridge,
+        d: &[f64],
+        a: &[f64],
+        t: f64,
+        front: f64,
+    ) -> Sample {
+        let probes = &bridge.probes;
+        if d.len() == self.scalar_rows {
+            probes.scalars(d, a, t, front)
+        } else {
+            probes.sample(bridge, d, a, t, front)
+        }
     }
 }
 
@@ -1267,8 +1423,8 @@ impl ReducedTransient {
     }
 
     /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
-    /// Φᵀ) E F and the accelerations P_a Φ Q̈, then checks the growth and records them in
-    /// order.
+    /// Φᵀ) E F and the accelerations P_a Φ Q̈ (the fields only where the settings record
+    /// them), then checks the growth and records them in order.
     fn flush(&mut self) -> Result<(), SolverError> {
         let Pending {
             coordinates,
@@ -1277,50 +1433,39 @@ impl ReducedTransient {
             accelerations,
             steps,
         } = std::mem::take(&mut self.pending);
-        let k = steps.len();
-        if k == 0 {
+        if steps.is_empty() {
             return Ok(());
         }
         let m = &self.reduced;
-        let r = m.len();
-        let rows = m.rows.nrows();
-        let mut values = vec![0.0_f64; rows * k];
-        let mut out = MatMut::from_column_major_slice_mut(&mut values, rows, k);
-        mul(
-            out.rb_mut(),
-            Accum::Replace,
-            view(&m.rows),
-            MatRef::from_column_major_slice(&coordinates, r, k),
-        );
-        apply_forces(
-            &m.residual_sums,
-            &m.residual_rows,
-            m.weight_columns,
-            &weights,
-            interactions,
-            &mut values,
-        );
-        let a_rows = m.acceleration_rows.nrows();
-        let mut acc = vec![0.0; a_rows * k];
-        mul(
-            MatMut::from_column_major_slice_mut(&mut acc, a_rows, k),
-            Accum::Replace,
-            view(&m.acceleration_rows),
-            MatRef::from_column_major_slice(&accelerations, r, k),
-        );
-        let p = m.probe_rows;
-        for ((v, a), &(time, step)) in values
-            .chunks_exact(rows)
-            .zip(acc.chunks_exact(a_rows))
-            .zip(&steps)
-        {
-            self.growth
-                .check_largest(largest_magnitude(&v[p..]), time, step)?;
-            let bridge = &self.bridge;
-            self.record
-                .advance_with(|time, front| bridge.probes.sample(bridge, &v[..p], a, time, front));
-        }
-        Ok(())
+        let w = m.weight_columns;
+        let fields = (self.record.settings.record == Recording::All).then(|| {
+            m.fields.block(
+                w,
+                &coordinates,
+                &weights,
+                interactions.clone(),
+                &accelerations,
+            )
+        });
+        let (scalars, scalar_accelerations) =
+            m.scalars
+                .block(w, &coordinates, &weights, interactions, &accelerations);
+        let (fields, field_accelerations) = fields.unzip();
+        let bridge = &self.bridge;
+        let (record, growth) = (&mut self.record, &self.growth);
+        let mut steps = steps.iter();
+        m.each_step(
+            &scalars,
+            &scalar_accelerations,
+            fields.as_deref(),
+            field_accelerations.as_deref().unwrap_or_default(),
+            |d, a, nodes| {
+                let &(time, step) = steps.next().unwrap_or_else(|| unreachable!());
+                growth.check_largest(largest_magnitude(nodes), time, step)?;
+                record.advance_with(|time, front| m.sample(bridge, d, a, time, front));
+                Ok(())
+            },
+        )
     }
 
     /// Advances one time step.
@@ -1448,8 +1593,9 @@ impl Stepper for ReducedTransient {
         times: &[f64],
         _linearised: bool,
     ) -> Result<Vec<Sample>, SolverError> {
+        let settings = &self.record.settings;
         Ok(self
             .reduced
-            .quasi_static(bridge, &self.record.settings.load, times))
+            .quasi_static(bridge, &settings.load, times, settings.record))
     }
 }

@@ -59,6 +59,21 @@ pub struct TransientSettings {
     pub method: Method,
     /// Modal superposition's cut-off, Hz (None: [`super::reduced::cutoff_hz`]'s rule).
     pub modal_cutoff_hz: Option<f64>,
+    /// What every step records.
+    pub record: Recording,
+}
+
+/// What a run records at every step (and its quasi-static reference at every position).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Recording {
+    /// Every response of a [`Sample`].
+    #[default]
+    All,
+    /// Its scalar probes alone ([`responses::Probes::scalars`]: girder U3 and acceleration
+    /// at 0.5 L and 0.75 L, the crown's U3): the per-node, per-element and per-hanger
+    /// fields stay empty, and so the DAFs of those are None. For a DAF-versus-speed curve
+    /// of the midspan deflection, whose passages need nothing else.
+    Probes,
 }
 
 impl TransientSettings {
@@ -119,6 +134,7 @@ impl TransientSettings {
                 Method::Direct
             },
             modal_cutoff_hz: run.modal_cutoff_hz,
+            record: Recording::All,
         }
     }
 }
@@ -322,8 +338,12 @@ pub struct Record {
 }
 
 impl Record {
-    /// A run at t = 0 with its first sample.
-    pub fn new(settings: TransientSettings, schedule: Schedule, first: Sample) -> Self {
+    /// A run at t = 0 with its first sample (the responses of the settings' [`Recording`]
+    /// kept).
+    pub fn new(settings: TransientSettings, schedule: Schedule, mut first: Sample) -> Self {
+        if settings.record == Recording::Probes {
+            first.keep_scalars();
+        }
         Self {
             settings,
             dt: schedule.dt,
@@ -345,9 +365,23 @@ impl Record {
     }
 
     /// Takes one step: the clock advances and the responses measured at the new state
-    /// (live displacement `u`, acceleration `a`) are kept.
+    /// (live displacement `u`, acceleration `a`) are kept, those of the settings'
+    /// [`Recording`].
     pub fn advance(&mut self, bridge: &PrestressedBridge, u: &[f64], a: &[f64]) {
-        self.advance_with(|time, front| responses::measure(bridge, u, a, time, front));
+        let record = self.settings.record;
+        self.advance_with(|time, front| match record {
+            Recording::All => responses::measure(bridge, u, a, time, front),
+            Recording::Probes => {
+                let probes = &bridge.probes;
+                let d = &probes.displacement[..probes.scalar_rows()];
+                probes.scalars(
+                    &responses::Probes::read(d, u),
+                    &responses::Probes::read(&probes.acceleration[..2], a),
+                    time,
+                    front,
+                )
+            }
+        });
     }
 
     /// Takes one step, keeping the sample that `measure` gives for the new time and the
@@ -377,19 +411,25 @@ pub trait Stepper {
     fn progress(&self) -> Progress<'_>;
     /// The quasi-static reference of the run's load with its front at c t for each of
     /// `times` (linear about the prestressed state where `linearised`), measured as the run
-    /// measures: on the whole model, solved again for every position.
+    /// measures: on the whole model, solved again for every position, the responses of
+    /// the run's [`Recording`] kept.
     fn quasi_static(
         &self,
         bridge: &PrestressedBridge,
         times: &[f64],
         linearised: bool,
     ) -> Result<Vec<Sample>, SolverError> {
-        crate::analyses::dynamic_amplification::quasi_static(
+        let settings = &self.progress().record.settings;
+        let mut samples = crate::analyses::dynamic_amplification::quasi_static(
             bridge,
-            &self.progress().record.settings.load,
+            &settings.load,
             times,
             linearised,
-        )
+        )?;
+        if settings.record == Recording::Probes {
+            samples.iter_mut().for_each(Sample::keep_scalars);
+        }
+        Ok(samples)
     }
 }
 
