@@ -134,7 +134,8 @@ struct TrackElement {
     columns: Vec<(usize, Row12)>,
     /// Those rows applied to the whole-element unit matrices ∫ Σ n_iᵀ n_i, ∫ Σ n_iᵀ n_i′,
     /// ∫ Σ n_iᵀ n_i″ and then to P_e: the column forces of a covering strip per unit of
-    /// q̈, q̇, q (columns of this element × modes, one matrix each).
+    /// q̈, q̇, q (modes × columns of this element, one matrix each: a column's force is a
+    /// dot product with a contiguous column).
     column_matrices: [DMatrix<f64>; 3],
 }
 
@@ -510,7 +511,7 @@ impl ReducedModel {
             sums.weight.push(weight_modal);
             let column_matrices = unit.map(|u| {
                 let up = u * &local;
-                DMatrix::from_fn(columns_here.len(), r, |a, j| {
+                DMatrix::from_fn(r, columns_here.len(), |j, a| {
                     columns_here[a].1.dot(&up.column(j).into_owned())
                 })
             });
@@ -1213,7 +1214,7 @@ impl Loading {
             for (i, (c, _)) in t.columns.iter().enumerate() {
                 columns[*c] -= (0..3)
                     .filter(|&k| self.factors[k] != 0.0)
-                    .map(|k| self.factors[k] * t.column_matrices[k].row(i).transpose().dot(x[k]))
+                    .map(|k| self.factors[k] * t.column_matrices[k].column(i).dot(x[k]))
                     .sum::<f64>();
             }
         }
