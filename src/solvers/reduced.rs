@@ -1146,47 +1146,53 @@ impl Loading {
         (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
     }
 
-    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes.
-    fn interaction(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> DVector<f64> {
-        let mut out = DVector::zeros(model.len());
-        for (k, x) in x.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
-                out.gemv(f, hi, x, 1.0);
-                out.gemv(-f, lo, x, 1.0);
-            }
-        }
+    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` and returns
+    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes at `x` = [q̈, q̇, q]
+    /// (the balance's moving-mass terms, paper Appendix eq. A.6, and their part of the
+    /// Newton tangent): the whole elements' running sums are read once, column by column,
+    /// for both.
+    fn add_effective(
+        &self,
+        model: &ReducedModel,
+        effective: &mut DMatrix<f64>,
+        c: [f64; 3],
+        x: [&DVector<f64>; 3],
+    ) -> DVector<f64> {
         let r = model.len();
-        for (_, a, b) in self.stations.iter(r) {
-            let value = Stations::value(b, x);
-            out.iter_mut().zip(a).for_each(|(o, a)| *o += value * a);
-        }
-        out
-    }
-
-    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`: the whole
-    /// elements' three terms in one pass over the matrix, each entry taking them in order.
-    fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
-        let terms: Vec<(f64, &[f64], &[f64])> = (0..3)
+        let mut out = DVector::zeros(r);
+        let terms: Vec<(usize, f64, f64, &[f64], &[f64])> = (0..3)
             .filter_map(|k| {
                 self.whole_sums(model, k)
-                    .map(|(f, hi, lo)| (c[k] * f, hi.as_slice(), lo.as_slice()))
+                    .map(|(f, hi, lo)| (k, f, c[k] * f, hi.as_slice(), lo.as_slice()))
             })
             .collect();
-        let r = model.len();
+        let interaction = out.as_mut_slice();
         for (j, column) in effective.as_mut_slice().chunks_exact_mut(r).enumerate() {
             let range = j * r..(j + 1) * r;
-            for &(f, hi, lo) in &terms {
+            for &(k, f, fc, hi, lo) in &terms {
+                let fx = f * x[k][j];
                 column
                     .iter_mut()
+                    .zip(interaction.iter_mut())
                     .zip(hi[range.clone()].iter().zip(&lo[range.clone()]))
-                    .for_each(|(e, (h, l))| *e += f * (h - l));
+                    .for_each(|((e, o), (h, l))| {
+                        let d = h - l;
+                        *e += fc * d;
+                        *o += fx * d;
+                    });
             }
+        }
+        for (_, a, b) in self.stations.iter(r) {
+            let value = Stations::value(b, x);
+            interaction
+                .iter_mut()
+                .zip(a)
+                .for_each(|(o, a)| *o += value * a);
         }
         let s = self.stations.points.len();
         if s == 0 {
-            return;
+            return out;
         }
-        let r = model.len();
         let stations = &self.stations;
         let mut b = vec![0.0; r * s];
         for (k, c) in c.iter().enumerate() {
@@ -1200,6 +1206,7 @@ impl Loading {
             MatRef::from_column_major_slice(&stations.a, r, s),
             MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
+        out
     }
 
     /// Adds the moving mass's interaction forces −(M_ns ä + C_ns u̇ + K_ns u) at the modal
@@ -1524,11 +1531,11 @@ impl ReducedTransient {
             diagonal[i] = c_m + c_c * c + c_k * w2;
         }
         let correction = if loading.moves_mass() {
-            residual -= loading.interaction(&m, [&am, &vm, &qm]);
             let effective = &mut self.effective;
             effective.matrix.fill(0.0);
             effective.matrix.set_diagonal(&diagonal);
-            loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k]);
+            residual -=
+                loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k], [&am, &vm, &qm]);
             let mut x = residual;
             effective.solve(x.as_mut_slice());
             if x.iter().any(|v| !v.is_finite()) {
