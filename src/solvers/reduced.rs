@@ -50,6 +50,7 @@ use crate::loads::moving_strip::track_rows;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
+use faer::perm::PermRef;
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
@@ -1234,17 +1235,31 @@ impl Loading {
     }
 }
 
-/// The effective matrix of a moving-mass step and its LU factorisation with partial
-/// pivoting, their storage kept from step to step.
+/// A defect correction ([`Effective::solve`]) has converged when its last correction is
+/// below this fraction of the solution (largest entries): at the rates it is allowed, its
+/// error is then below 1e-13 of the solution, round-off of the factorisation itself.
+pub const REFINED: f64 = 1e-13;
+
+/// The defect corrections [`Effective::solve`] allows on an r × r matrix: half as many as
+/// cost a factorisation (⅔ r³ flops against 4 r², a product and two triangular solves,
+/// a correction), at least two.
+fn refinements(r: usize) -> usize {
+    (r / 12).max(2)
+}
+
+/// The effective matrix of a moving-mass step and an LU factorisation with partial pivoting
+/// of it or of an earlier step's, their storage kept from step to step.
 struct Effective {
     /// The matrix (modes × modes).
     matrix: DMatrix<f64>,
-    /// Its factors, in place.
+    /// The factors, in place.
     lu: Mat<f64>,
+    /// Whether [`Self::lu`] holds factors (of this or an earlier step's matrix).
+    factored: bool,
     /// The row permutation and its inverse.
     forward: Vec<usize>,
     backward: Vec<usize>,
-    /// The factorisation's and the solve's scratch.
+    /// The factorisation's and the solves' scratch.
     scratch: MemBuffer,
 }
 
@@ -1252,6 +1267,7 @@ impl std::fmt::Debug for Effective {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Effective")
             .field("modes", &self.matrix.nrows())
+            .field("factored", &self.factored)
             .finish_non_exhaustive()
     }
 }
@@ -1270,30 +1286,87 @@ impl Effective {
         Self {
             matrix: DMatrix::zeros(r, r),
             lu: Mat::zeros(r, r),
+            factored: false,
             forward: vec![0; r],
             backward: vec![0; r],
             scratch: MemBuffer::new(scratch),
         }
     }
 
-    /// Solves [`Self::matrix`] x = `rhs` in place by LU with partial pivoting, on one
-    /// thread (the matrix is small; a sweep runs its passages in parallel).
+    /// Solves [`Self::matrix`] x = `rhs` in place: by defect correction on the factors
+    /// kept from an earlier step, x ← x + (LU)⁻¹ (rhs − A x) from x = (LU)⁻¹ rhs (Newton's
+    /// iteration on the linear system, whose limit is its solution: the strip's matrices
+    /// change little from one step to the next), where it converges within
+    /// [`refinements`] corrections (given up as soon as its rate says it will not); else
+    /// by LU with partial pivoting of this matrix, whose
+    /// factors the next steps refine from. All on one thread: the matrix is small, and a
+    /// sweep runs its passages in parallel.
     fn solve(&mut self, rhs: &mut [f64]) {
+        if self.factored && self.refine(rhs) {
+            return;
+        }
         self.lu.copy_from(view(&self.matrix));
-        let stack = MemStack::new(&mut self.scratch);
-        let (_, perm) = partial_pivoting::factor::lu_in_place(
+        partial_pivoting::factor::lu_in_place(
             self.lu.as_mut(),
             &mut self.forward,
             &mut self.backward,
             Par::Seq,
-            stack,
+            MemStack::new(&mut self.scratch),
             Default::default(),
         );
+        self.factored = true;
+        self.lu_solve(rhs);
+    }
+
+    /// The defect correction of [`Self::solve`]; false (and `rhs` untouched) where it
+    /// does not converge.
+    fn refine(&mut self, rhs: &mut [f64]) -> bool {
+        let r = rhs.len();
+        let mut x = rhs.to_vec();
+        self.lu_solve(&mut x);
+        let allowed = refinements(r);
+        let mut previous = f64::INFINITY;
+        for k in 1..=allowed {
+            let mut defect = rhs.to_vec();
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut defect, r, 1),
+                Accum::Add,
+                view(&self.matrix),
+                MatRef::from_column_major_slice(&x, r, 1),
+                -1.0,
+                Par::Seq,
+            );
+            self.lu_solve(&mut defect);
+            let (mut size, mut step) = (0.0_f64, 0.0_f64);
+            for (x, d) in x.iter_mut().zip(&defect) {
+                *x += d;
+                size = size.max(x.abs());
+                step = step.max(d.abs());
+            }
+            if !step.is_finite() {
+                return false;
+            }
+            if step <= REFINED * size {
+                rhs.copy_from_slice(&x);
+                return true;
+            }
+            // The corrections still needed at the rate of the last two.
+            let rate = step / previous;
+            if rate >= 1.0 || k as f64 + (REFINED * size / step).ln() / rate.ln() > allowed as f64 {
+                return false;
+            }
+            previous = step;
+        }
+        false
+    }
+
+    /// (LU)⁻¹ `rhs` in place with the factors held.
+    fn lu_solve(&mut self, rhs: &mut [f64]) {
         let r = rhs.len();
         partial_pivoting::solve::solve_in_place_with_conj(
             self.lu.as_ref(),
             self.lu.as_ref(),
-            perm,
+            PermRef::new_checked(&self.forward, &self.backward, r),
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, r, 1),
             Par::Seq,
@@ -1605,5 +1678,51 @@ impl Stepper for ReducedTransient {
         Ok(self
             .reduced
             .quasi_static(bridge, &settings.load, times, settings.record))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::prelude::Solve;
+
+    /// A diagonally dominant non-symmetric matrix, its off-diagonal part scaled by `s`.
+    fn matrix(r: usize, s: f64) -> DMatrix<f64> {
+        DMatrix::from_fn(r, r, |i, j| {
+            if i == j {
+                40.0 + i as f64
+            } else {
+                s * ((3 * i + 7 * j) % 11) as f64 / (1.0 + (i as f64 - j as f64).powi(2))
+            }
+        })
+    }
+
+    #[test]
+    fn the_effective_solve_refines_a_kept_factorisation_to_the_direct_solution() {
+        let r = 72;
+        let b: Vec<f64> = (0..r).map(|i| (i as f64 * 0.7).sin()).collect();
+        let direct = |a: &DMatrix<f64>| {
+            let x = view(a).partial_piv_lu().solve(faer::ColRef::from_slice(&b));
+            x.iter().copied().collect::<Vec<f64>>()
+        };
+        let mut effective = Effective::new(r);
+        effective.matrix = matrix(r, 1.0);
+        let mut x = b.clone();
+        effective.solve(&mut x);
+        assert!(effective.factored);
+        // A matrix near the factored one is refined from its factors, to round-off; one
+        // far from it (the defect correction diverges) is factorised afresh.
+        for (a, refined) in [(matrix(r, 1.0001), true), (3.0 * matrix(r, 1.0), false)] {
+            effective.matrix = a.clone();
+            let mut x = b.clone();
+            let kept = effective.lu.clone();
+            effective.solve(&mut x);
+            assert_eq!(effective.lu == kept, refined);
+            let exact = direct(&a);
+            let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            for (x, e) in x.iter().zip(&exact) {
+                assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
+            }
+        }
     }
 }
