@@ -13,7 +13,7 @@ use tiedarch::model::Model;
 use tiedarch::scenario::{Method, Scenario};
 use tiedarch::solvers::linear::LinearSolver;
 use tiedarch::solvers::reduced::{self, ReducedModel};
-use tiedarch::solvers::transient::{Transient, TransientSettings};
+use tiedarch::solvers::transient::{Recording, Transient, TransientSettings};
 
 fn core(c: &mut Criterion) {
     let scenario = Scenario::load("paper-300", &[]).unwrap();
@@ -98,8 +98,9 @@ fn transit(c: &mut Criterion) {
 fn reduced(c: &mut Criterion) {
     // Whole linearised passages of paper-300 (the quasi-static reference, DAFs and spectrum
     // included): the reduced model itself, then one passage of each model on it (built
-    // once beforehand, as in a sweep), the strip at ϑ = 0.38 and HSLM-A1 at 300 km/h, and
-    // the direct linearised solver for scale.
+    // once beforehand, as in a sweep), the strip at ϑ = 0.38 and HSLM-A1 at 300 km/h,
+    // recording every response and (a DAF-versus-speed curve's point) the scalar probes
+    // alone, and the direct linearised solver for scale.
     let scenario = Scenario::load("paper-300", &[]).unwrap();
     let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap());
     let facts = ModalFacts::of(&bridge).unwrap();
@@ -143,6 +144,16 @@ fn reduced(c: &mut Criterion) {
         passage(
             format!("paper-300 {} hslm-a1 300 km/h, reduced", model.name()),
             train(model),
+        );
+        passage(
+            format!(
+                "paper-300 {} strip theta 0.38, reduced, probes",
+                model.name()
+            ),
+            TransientSettings {
+                record: Recording::Probes,
+                ..strip(model, Method::Modal)
+            },
         );
     }
 }

@@ -649,10 +649,13 @@ impl ReducedModel {
         (k, ((x1 - t.x0) / t.length).clamp(0.0, 1.0))
     }
 
-    /// What `load` does at time t, in the reduced model's terms.
-    fn loading(&self, load: &MovingLoad, t: f64) -> Loading {
+    /// What `load` does at time t, in the reduced model's terms; its modal force and its
+    /// stations' test rows only where `modal` (the balance of a step needs them, the
+    /// column forces of the static correction do not).
+    fn loading(&self, load: &MovingLoad, t: f64, modal: bool) -> Loading {
         let r = self.len();
         let mut out = Loading {
+            modal,
             force: DVector::zeros(r),
             weight: ColumnForce::default(),
             whole: 0..0,
@@ -675,8 +678,10 @@ impl ReducedModel {
                     if last > first {
                         out.whole = first..last;
                         if tm.gravity {
-                            out.force -=
-                                s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                            if modal {
+                                out.force -=
+                                    s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                            }
                             out.weight.whole = first..last;
                             out.weight.per_metre = -s.weight;
                         }
@@ -802,7 +807,9 @@ impl ReducedModel {
             }
         };
         if w.weight != 0.0 {
-            combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+            if out.modal {
+                combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+            }
             // Nonzero on the weight's columns only (the first ones).
             for (c, row) in &t.columns {
                 let f = row.dot(&n[2]);
@@ -822,7 +829,9 @@ impl ReducedModel {
             let cubic = &t.cubics[i];
             let at = out.stations.a.len();
             out.stations.a.resize(at + r, 0.0);
-            combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+            if out.modal {
+                combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+            }
             let [bm, bc, bk] = &mut out.stations.b;
             for b in [&mut *bm, &mut *bc, &mut *bk] {
                 b.resize(at + r, 0.0);
@@ -853,7 +862,7 @@ impl ReducedModel {
         let nodes = statics.rows(self.scalar_rows, statics.nrows() - self.scalar_rows);
         Growth::over_positions(load, end_time, |t| {
             let mut f = vec![0.0; self.columns()];
-            self.loading(&weight, t).weight.add_to(self, &mut f);
+            self.loading(&weight, t, false).weight.add_to(self, &mut f);
             let f = DVector::from_vec(f);
             (f.norm(), (nodes * &f).amax())
         })
@@ -871,7 +880,7 @@ impl ReducedModel {
         let weight = load.weight_only();
         let forces: Vec<ColumnForce> = times
             .iter()
-            .map(|&t| self.loading(&weight, t).weight)
+            .map(|&t| self.loading(&weight, t, false).weight)
             .collect();
         let scalars = self.scalars.quasi_static(self.weight_columns, &forces);
         let fields = (record == Recording::All)
@@ -996,7 +1005,8 @@ struct Weights {
 struct Stations {
     /// The track element and the track row n_i (its test function) of each.
     points: Vec<(usize, Row12)>,
-    /// The a rows, one after the other (modes × stations, column-major).
+    /// The a rows, one after the other (modes × stations, column-major; zero where the
+    /// loading is not [`Loading::modal`]).
     a: Vec<f64>,
     /// The rows that multiply q̈, q̇ and q, laid out as `a`.
     b: [Vec<f64>; 3],
@@ -1115,6 +1125,8 @@ fn apply_forces(
 /// The load at one instant on the reduced model.
 #[derive(Debug, Clone)]
 struct Loading {
+    /// Whether [`Self::force`] and the stations' a rows are formed (zero where not).
+    modal: bool,
     /// Φᵀ F of its weight.
     force: DVector<f64>,
     /// Its weight on the static-correction columns.
@@ -1565,7 +1577,7 @@ impl ReducedTransient {
         let m = Arc::clone(&self.reduced);
         let load = &self.record.settings.load;
         let t_alpha = self.time + (1.0 - ga.alpha_f) * dt;
-        let loading = m.loading(load, t_alpha);
+        let loading = m.loading(load, t_alpha, true);
         let r = m.len();
         let (q0, v0, a0) = (self.q.as_slice(), self.v.as_slice(), self.a.as_slice());
         // Newmark's v_{n+1}, a_{n+1} of a trial q_{n+1}.
@@ -1605,7 +1617,7 @@ impl ReducedTransient {
         }
         let correction = if loading.moves_mass() {
             let effective = &mut self.effective;
-            effective.matrix.fill(0.0);
+            effective.matrix.as_mut_slice().fill(0.0);
             effective.matrix.set_diagonal(&diagonal);
             residual -=
                 loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k], [&am, &vm, &qm]);
@@ -1632,7 +1644,7 @@ impl ReducedTransient {
             });
         }
         // The load's column forces at the new state: its weight and its interaction forces.
-        let at_end = m.loading(load, t_next);
+        let at_end = m.loading(load, t_next, false);
         let mut columns = vec![0.0; m.columns()];
         let pending = &mut self.pending;
         if self.growth.moving_mass {
