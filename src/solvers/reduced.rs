@@ -1173,7 +1173,7 @@ impl Loading {
     ) -> DVector<f64> {
         let r = model.len();
         let mut out = DVector::zeros(r);
-        let terms: Vec<(usize, f64, f64, &[f64], &[f64])> = (0..3)
+        let terms: Vec<_> = (0..3)
             .filter_map(|k| {
                 self.whole_sums(model, k)
                     .map(|(f, hi, lo)| (k, f, c[k] * f, hi.as_slice(), lo.as_slice()))
