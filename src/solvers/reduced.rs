@@ -36,8 +36,8 @@ use super::eigen::{self, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
 use super::linear::dot;
 use super::transient::{
-    Growth, Progress, Record, Schedule, State, StepOutcome, StepRule, Stepper, TransientSettings,
-    integrator,
+    Growth, Progress, Record, Recording, Schedule, State, StepOutcome, StepRule, Stepper,
+    TransientSettings, integrator,
 };
 use crate::analyses::modal;
 use crate::analyses::prestressed::PrestressedBridge;
@@ -47,9 +47,11 @@ use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::track_rows;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
-use faer::prelude::{ReborrowMut, Solve};
-use faer::{Accum, Mat, MatMut, MatRef, Par};
+use faer::perm::PermRef;
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
 use std::sync::Arc;
@@ -147,7 +149,8 @@ struct TrackElement {
     columns: Vec<(usize, Row12)>,
     /// Those rows applied to the whole-element unit matrices ∫ Σ n_iᵀ n_i, ∫ Σ n_iᵀ n_i′,
     /// ∫ Σ n_iᵀ n_i″ and then to P_e: the column forces of a covering strip per unit of
-    /// q̈, q̇, q (columns of this element × modes, one matrix each).
+    /// q̈, q̇, q (modes × columns of this element, one matrix each: a column's force is a
+    /// dot product with a contiguous column).
     column_matrices: [DMatrix<f64>; 3],
 }
 
@@ -189,8 +192,20 @@ pub struct ReducedModel {
     flexibility: DMatrix<f64>,
     /// Ω⁻² Φᵀ on the columns (modes × columns).
     modal_flexibility: DMatrix<f64>,
-    /// The displacement functionals of the record (the probes', then every girder node's
-    /// U3 for the growth check) over the modes, P Φ (rows × modes).
+    /// The responses every run records: the scalar probes' displacement functionals,
+    /// then every girder node's U3 (the growth check); the scalar accelerations.
+    scalars: Responses,
+    /// The fields only [`Recording::All`] records: the other displacement functionals of
+    /// the probes (elements, hangers); every girder node's acceleration.
+    fields: Responses,
+    /// Rows of [`Self::scalars`] that are the probes' (the rest are the growth check's).
+    scalar_rows: usize,
+}
+
+/// The response matrices of a block of recorded functionals (module docs).
+#[derive(Debug)]
+struct Responses {
+    /// The displacement functionals over the modes, P Φ (rows × modes).
     rows: DMatrix<f64>,
     /// The same over the columns, P (K_T0⁻¹ − Φ Ω⁻² Φᵀ) E (rows × columns).
     residual_rows: DMatrix<f64>,
@@ -203,8 +218,81 @@ pub struct ReducedModel {
     static_sums: DMatrix<f64>,
     /// The acceleration functionals over the modes (rows × modes).
     acceleration_rows: DMatrix<f64>,
-    /// Rows of [`Self::rows`] that are the probes' displacement functionals.
-    probe_rows: usize,
+}
+
+impl Responses {
+    /// The matrices of displacement functionals `rows_of` and acceleration functionals
+    /// `accelerations_of` on the modes `shapes`, the flexibility K_T0⁻¹ E and Ω⁻² Φᵀ E
+    /// on the columns, and the running sums of the unit strip's weight there `weights`
+    /// (columns × track elements + 1).
+    fn new(
+        rows_of: &[&Probe],
+        accelerations_of: &[&Probe],
+        shapes: &DMatrix<f64>,
+        flexibility: &DMatrix<f64>,
+        modal_flexibility: &DMatrix<f64>,
+        weights: &DMatrix<f64>,
+    ) -> Self {
+        let rows = probe_matrix(rows_of, shapes);
+        let static_rows = probe_matrix(rows_of, flexibility);
+        let mut residual_rows = static_rows.clone();
+        mul(
+            view_mut(&mut residual_rows),
+            Accum::Add,
+            view(&(-&rows)),
+            view(modal_flexibility),
+        );
+        let (residual_sums, static_sums) = (&residual_rows * weights, &static_rows * weights);
+        Self {
+            rows,
+            residual_rows,
+            static_rows,
+            residual_sums,
+            static_sums,
+            acceleration_rows: probe_matrix(accelerations_of, shapes),
+        }
+    }
+
+    /// The displacement functionals' values over a block of k steps (rows × k): P Φ Q for
+    /// the modal coordinates `coordinates` (modes × k) plus the static correction of the
+    /// column forces `forces` and `dense` ([`apply_forces`]); and the accelerations' P_a Φ Q̈
+    /// for `accelerations` (modes × k).
+    fn block(
+        &self,
+        weight_columns: usize,
+        coordinates: &[f64],
+        forces: &[ColumnForce],
+        dense: Vec<f64>,
+        accelerations: &[f64],
+    ) -> (Vec<f64>, Vec<f64>) {
+        let k = forces.len();
+        let mut values = product(&self.rows, coordinates, k);
+        apply_forces(
+            &self.residual_sums,
+            &self.residual_rows,
+            weight_columns,
+            forces,
+            dense,
+            &mut values,
+        );
+        let acc = product(&self.acceleration_rows, accelerations, k);
+        (values, acc)
+    }
+
+    /// The quasi-static displacement functionals' values of the column forces `forces`
+    /// (rows × forces).
+    fn quasi_static(&self, weight_columns: usize, forces: &[ColumnForce]) -> Vec<f64> {
+        let mut values = vec![0.0; self.static_rows.nrows() * forces.len()];
+        apply_forces(
+            &self.static_sums,
+            &self.static_rows,
+            weight_columns,
+            forces,
+            Vec::new(),
+            &mut values,
+        );
+        values
+    }
 }
 
 fn mul(out: MatMut<'_, f64>, accum: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64>) {
@@ -218,6 +306,19 @@ fn view(m: &DMatrix<f64>) -> MatRef<'_, f64> {
 fn view_mut(m: &mut DMatrix<f64>) -> MatMut<'_, f64> {
     let (r, c) = (m.nrows(), m.ncols());
     MatMut::from_column_major_slice_mut(m.as_mut_slice(), r, c)
+}
+
+/// `matrix` X for X the column-major `x` of `k` columns.
+fn product(matrix: &DMatrix<f64>, x: &[f64], k: usize) -> Vec<f64> {
+    let (rows, r) = matrix.shape();
+    let mut out = vec![0.0; rows * k];
+    mul(
+        MatMut::from_column_major_slice_mut(&mut out, rows, k),
+        Accum::Replace,
+        view(matrix),
+        MatRef::from_column_major_slice(x, r, k),
+    );
+    out
 }
 
 /// The rows of probes as a dense matrix over the columns of `x` (equations × k): P X.
@@ -425,7 +526,7 @@ impl ReducedModel {
             sums.weight.push(weight_modal);
             let column_matrices = unit.map(|u| {
                 let up = u * &local;
-                DMatrix::from_fn(columns_here.len(), r, |a, j| {
+                DMatrix::from_fn(r, columns_here.len(), |j, a| {
                     columns_here[a].1.dot(&up.column(j).into_owned())
                 })
             });
@@ -474,23 +575,29 @@ impl ReducedModel {
             .solve_mat_in_place(view_mut(&mut flexibility));
         let modal_flexibility = DMatrix::from_fn(r, d, |j, c| shapes[(columns[c], j)] / omega2[j]);
         let probes = &bridge.probes;
-        let node_u3 = &probes.acceleration[2..];
-        let rows_of: Vec<&Probe> = probes.displacement.iter().chain(node_u3).collect();
-        let rows = probe_matrix(&rows_of, &shapes);
-        let static_rows = probe_matrix(&rows_of, &flexibility);
-        let mut residual_rows = static_rows.clone();
-        mul(
-            view_mut(&mut residual_rows),
-            Accum::Add,
-            view(&(-&rows)),
-            view(&modal_flexibility),
-        );
-        let acceleration_rows =
-            probe_matrix(&probes.acceleration.iter().collect::<Vec<_>>(), &shapes);
         let weights = DMatrix::from_fn(d, sums.weight_columns.len(), |c, k| {
             sums.weight_columns[k][c]
         });
-        let (residual_sums, static_sums) = (&residual_rows * &weights, &static_rows * &weights);
+        let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>| {
+            Responses::new(
+                &rows_of,
+                &accelerations_of,
+                &shapes,
+                &flexibility,
+                &modal_flexibility,
+                &weights,
+            )
+        };
+        let s = probes.scalar_rows();
+        let (scalar_accelerations, node_u3) = probes.acceleration.split_at(2);
+        let scalars = responses(
+            probes.displacement[..s].iter().chain(node_u3).collect(),
+            scalar_accelerations.iter().collect(),
+        );
+        let fields = responses(
+            probes.displacement[s..].iter().collect(),
+            node_u3.iter().collect(),
+        );
         Ok(Self {
             cutoff_hz,
             modes_below_cutoff: participation.len(),
@@ -504,13 +611,9 @@ impl ReducedModel {
             weight_columns: weighed.len(),
             flexibility,
             modal_flexibility,
-            rows,
-            residual_rows,
-            static_rows,
-            residual_sums,
-            static_sums,
-            acceleration_rows,
-            probe_rows: probes.displacement.len(),
+            scalars,
+            fields,
+            scalar_rows: s,
         })
     }
 
@@ -560,10 +663,13 @@ impl ReducedModel {
         (k, ((x1 - t.x0) / t.length).clamp(0.0, 1.0))
     }
 
-    /// What `load` does at time t, in the reduced model's terms.
-    fn loading(&self, load: &MovingLoad, t: f64) -> Loading {
+    /// What `load` does at time t, in the reduced model's terms; its modal force and its
+    /// stations' test rows only where `modal` (the balance of a step needs them, the
+    /// column forces of the static correction do not).
+    fn loading(&self, load: &MovingLoad, t: f64, modal: bool) -> Loading {
         let r = self.len();
         let mut out = Loading {
+            modal,
             force: DVector::zeros(r),
             weight: ColumnForce::default(),
             whole: 0..0,
@@ -586,8 +692,10 @@ impl ReducedModel {
                     if last > first {
                         out.whole = first..last;
                         if tm.gravity {
-                            out.force -=
-                                s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                            if modal {
+                                out.force -=
+                                    s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                            }
                             out.weight.whole = first..last;
                             out.weight.per_metre = -s.weight;
                         }
@@ -713,7 +821,9 @@ impl ReducedModel {
             }
         };
         if w.weight != 0.0 {
-            combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+            if out.modal {
+                combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+            }
             // Nonzero on the weight's columns only (the first ones).
             for (c, row) in &t.columns {
                 let f = row.dot(&n[2]);
@@ -733,7 +843,9 @@ impl ReducedModel {
             let cubic = &t.cubics[i];
             let at = out.stations.a.len();
             out.stations.a.resize(at + r, 0.0);
-            combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+            if out.modal {
+                combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+            }
             let [bm, bc, bk] = &mut out.stations.b;
             for b in [&mut *bm, &mut *bc, &mut *bk] {
                 b.resize(at + r, 0.0);
@@ -760,50 +872,107 @@ impl ReducedModel {
     /// matrices.
     fn growth(&self, load: &MovingLoad, end_time: f64) -> Growth {
         let weight = load.weight_only();
-        let nodes = self
-            .static_rows
-            .rows(self.probe_rows, self.static_rows.nrows() - self.probe_rows);
+        let statics = &self.scalars.static_rows;
+        let nodes = statics.rows(self.scalar_rows, statics.nrows() - self.scalar_rows);
         Growth::over_positions(load, end_time, |t| {
             let mut f = vec![0.0; self.columns()];
-            self.loading(&weight, t).weight.add_to(self, &mut f);
+            self.loading(&weight, t, false).weight.add_to(self, &mut f);
             let f = DVector::from_vec(f);
             (f.norm(), (nodes * &f).amax())
         })
     }
 
     /// The quasi-static responses of `load`'s weight with its front at c t for each of
-    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight.
+    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight, those of `record`.
     pub fn quasi_static(
         &self,
         bridge: &PrestressedBridge,
         load: &MovingLoad,
         times: &[f64],
+        record: Recording,
     ) -> Vec<Sample> {
         let weight = load.weight_only();
-        let rows = self.static_rows.nrows();
         let forces: Vec<ColumnForce> = times
             .iter()
-            .map(|&t| self.loading(&weight, t).weight)
+            .map(|&t| self.loading(&weight, t, false).weight)
             .collect();
-        let mut values = vec![0.0; rows * times.len()];
-        apply_forces(
-            &self.static_sums,
-            &self.static_rows,
-            self.weight_columns,
-            &forces,
-            Vec::new(),
-            &mut values,
-        );
+        let scalars = self.scalars.quasi_static(self.weight_columns, &forces);
+        let fields = (record == Recording::All)
+            .then(|| self.fields.quasi_static(self.weight_columns, &forces));
         let zero = vec![0.0; bridge.probes.acceleration.len()];
-        values
-            .chunks_exact(rows)
-            .zip(times)
-            .map(|(v, &t)| {
-                bridge
-                    .probes
-                    .sample(bridge, &v[..self.probe_rows], &zero, t, load.front(t))
-            })
-            .collect()
+        let (zero, zero_fields) = zero.split_at(2);
+        let mut samples = Vec::with_capacity(times.len());
+        let Ok(()) = self.each_step(&scalars, zero, fields.as_deref(), zero_fields, |d, a, _| {
+            let t = times[samples.len()];
+            samples.push(self.sample(bridge, d, a, t, load.front(t)));
+            Ok::<(), std::convert::Infallible>(())
+        });
+        samples
+    }
+
+    /// Calls `f` with the recorded values of every step of a block, in order: the
+    /// displacement functionals (the probes' alone without the `fields`), the
+    /// accelerations, and the girder nodes' U3 (the growth check), from the values of
+    /// [`Self::scalars`] and [`Self::fields`] (displacements and accelerations, rows ×
+    /// steps; `accelerations` and `field_accelerations` may be one zero column for all).
+    fn each_step<E>(
+        &self,
+        scalars: &[f64],
+        accelerations: &[f64],
+        fields: Option<&[f64]>,
+        field_accelerations: &[f64],
+        mut f: impl FnMut(&[f64], &[f64], &[f64]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let (rows, s) = (self.scalars.rows.nrows(), self.scalar_rows);
+        let a_rows = self.scalars.acceleration_rows.nrows();
+        let (f_rows, fa_rows) = (
+            self.fields.rows.nrows(),
+            self.fields.acceleration_rows.nrows(),
+        );
+        let column = |values: &[f64], n: usize, j: usize| -> std::ops::Range<usize> {
+            if values.len() == n {
+                0..n
+            } else {
+                j * n..(j + 1) * n
+            }
+        };
+        let (mut d, mut a) = (Vec::new(), Vec::new());
+        for (j, v) in scalars.chunks_exact(rows).enumerate() {
+            let acc = &accelerations[column(accelerations, a_rows, j)];
+            match fields {
+                Some(fields) => {
+                    d.clear();
+                    d.extend_from_slice(&v[..s]);
+                    d.extend_from_slice(&fields[j * f_rows..(j + 1) * f_rows]);
+                    a.clear();
+                    a.extend_from_slice(acc);
+                    a.extend_from_slice(
+                        &field_accelerations[column(field_accelerations, fa_rows, j)],
+                    );
+                    f(&d, &a, &v[s..])?;
+                }
+                None => f(&v[..s], acc, &v[s..])?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The sample of the values `d` and `a` of [`Self::each_step`]: every response where
+    /// they hold the fields, the scalars alone where not.
+    fn sample(
+        &self,
+        bridge: &PrestressedBridge,
+        d: &[f64],
+        a: &[f64],
+        t: f64,
+        front: f64,
+    ) -> Sample {
+        let probes = &bridge.probes;
+        if d.len() == self.scalar_rows {
+            probes.scalars(d, a, t, front)
+        } else {
+            probes.sample(bridge, d, a, t, front)
+        }
     }
 }
 
@@ -850,7 +1019,8 @@ struct Weights {
 struct Stations {
     /// The track element and the track row n_i (its test function) of each.
     points: Vec<(usize, Row12)>,
-    /// The a rows, one after the other (modes × stations, column-major).
+    /// The a rows, one after the other (modes × stations, column-major; zero where the
+    /// loading is not [`Loading::modal`]).
     a: Vec<f64>,
     /// The rows that multiply q̈, q̇ and q, laid out as `a`.
     b: [Vec<f64>; 3],
@@ -969,6 +1139,8 @@ fn apply_forces(
 /// The load at one instant on the reduced model.
 #[derive(Debug, Clone)]
 struct Loading {
+    /// Whether [`Self::force`] and the stations' a rows are formed (zero where not).
+    modal: bool,
     /// Φᵀ F of its weight.
     force: DVector<f64>,
     /// Its weight on the static-correction columns.
@@ -1001,39 +1173,53 @@ impl Loading {
         (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
     }
 
-    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes.
-    fn interaction(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> DVector<f64> {
-        let mut out = DVector::zeros(model.len());
-        for (k, x) in x.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
-                out.gemv(f, hi, x, 1.0);
-                out.gemv(-f, lo, x, 1.0);
+    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` and returns
+    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes at `x` = [q̈, q̇, q]
+    /// (the balance's moving-mass terms, paper Appendix eq. A.6, and their part of the
+    /// Newton tangent): the whole elements' running sums are read once, column by column,
+    /// for both.
+    fn add_effective(
+        &self,
+        model: &ReducedModel,
+        effective: &mut DMatrix<f64>,
+        c: [f64; 3],
+        x: [&DVector<f64>; 3],
+    ) -> DVector<f64> {
+        let r = model.len();
+        let mut out = DVector::zeros(r);
+        let terms: Vec<_> = (0..3)
+            .filter_map(|k| {
+                self.whole_sums(model, k)
+                    .map(|(f, hi, lo)| (k, f, c[k] * f, hi.as_slice(), lo.as_slice()))
+            })
+            .collect();
+        let interaction = out.as_mut_slice();
+        for (j, column) in effective.as_mut_slice().chunks_exact_mut(r).enumerate() {
+            let range = j * r..(j + 1) * r;
+            for &(k, f, fc, hi, lo) in &terms {
+                let fx = f * x[k][j];
+                column
+                    .iter_mut()
+                    .zip(interaction.iter_mut())
+                    .zip(hi[range.clone()].iter().zip(&lo[range.clone()]))
+                    .for_each(|((e, o), (h, l))| {
+                        let d = h - l;
+                        *e += fc * d;
+                        *o += fx * d;
+                    });
             }
         }
-        let r = model.len();
         for (_, a, b) in self.stations.iter(r) {
             let value = Stations::value(b, x);
-            out.iter_mut().zip(a).for_each(|(o, a)| *o += value * a);
-        }
-        out
-    }
-
-    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective`.
-    fn add_effective(&self, model: &ReducedModel, effective: &mut DMatrix<f64>, c: [f64; 3]) {
-        for (k, c) in c.iter().enumerate() {
-            if let Some((f, hi, lo)) = self.whole_sums(model, k) {
-                let f = c * f;
-                effective
-                    .iter_mut()
-                    .zip(hi.iter().zip(lo.iter()))
-                    .for_each(|(e, (h, l))| *e += f * (h - l));
-            }
+            interaction
+                .iter_mut()
+                .zip(a)
+                .for_each(|(o, a)| *o += value * a);
         }
         let s = self.stations.points.len();
         if s == 0 {
-            return;
+            return out;
         }
-        let r = model.len();
         let stations = &self.stations;
         let mut b = vec![0.0; r * s];
         for (k, c) in c.iter().enumerate() {
@@ -1047,6 +1233,7 @@ impl Loading {
             MatRef::from_column_major_slice(&stations.a, r, s),
             MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
+        out
     }
 
     /// Adds the moving mass's interaction forces −(M_ns ä + C_ns u̇ + K_ns u) at the modal
@@ -1061,7 +1248,7 @@ impl Loading {
             for (i, (c, _)) in t.columns.iter().enumerate() {
                 columns[*c] -= (0..3)
                     .filter(|&k| self.factors[k] != 0.0)
-                    .map(|k| self.factors[k] * t.column_matrices[k].row(i).transpose().dot(x[k]))
+                    .map(|k| self.factors[k] * t.column_matrices[k].column(i).dot(x[k]))
                     .sum::<f64>();
             }
         }
@@ -1071,6 +1258,146 @@ impl Loading {
                 columns[*c] -= value * row.dot(&n);
             }
         }
+    }
+}
+
+/// A defect correction ([`Effective::solve`]) has converged when its last correction is
+/// below this fraction of the solution (largest entries): at the rates it is allowed, its
+/// error is then below 1e-13 of the solution, round-off of the factorisation itself.
+pub const REFINED: f64 = 1e-13;
+
+/// The defect corrections [`Effective::solve`] allows on an r × r matrix: half as many as
+/// cost a factorisation (⅔ r³ flops against 4 r², a product and two triangular solves,
+/// a correction), at least two.
+fn refinements(r: usize) -> usize {
+    (r / 12).max(2)
+}
+
+/// The effective matrix of a moving-mass step and an LU factorisation with partial pivoting
+/// of it or of an earlier step's, their storage kept from step to step.
+struct Effective {
+    /// The matrix (modes × modes).
+    matrix: DMatrix<f64>,
+    /// The factors, in place.
+    lu: Mat<f64>,
+    /// Whether [`Self::lu`] holds factors (of this or an earlier step's matrix).
+    factored: bool,
+    /// The row permutation and its inverse.
+    forward: Vec<usize>,
+    backward: Vec<usize>,
+    /// The factorisation's and the solves' scratch.
+    scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for Effective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Effective")
+            .field("modes", &self.matrix.nrows())
+            .field("factored", &self.factored)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Effective {
+    fn new(r: usize) -> Self {
+        let scratch = StackReq::any_of(&[
+            partial_pivoting::factor::lu_in_place_scratch::<usize, f64>(
+                r,
+                r,
+                Par::Seq,
+                Default::default(),
+            ),
+            partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(r, 1, Par::Seq),
+        ]);
+        Self {
+            matrix: DMatrix::zeros(r, r),
+            lu: Mat::zeros(r, r),
+            factored: false,
+            forward: vec![0; r],
+            backward: vec![0; r],
+            scratch: MemBuffer::new(scratch),
+        }
+    }
+
+    /// Solves [`Self::matrix`] x = `rhs` in place: by defect correction on the factors
+    /// kept from an earlier step, x ← x + (LU)⁻¹ (rhs − A x) from x = (LU)⁻¹ rhs (Newton's
+    /// iteration on the linear system, whose limit is its solution: the strip's matrices
+    /// change little from one step to the next), where it converges within
+    /// [`refinements`] corrections (given up as soon as its rate says it will not); else
+    /// by LU with partial pivoting of this matrix, whose
+    /// factors the next steps refine from. All on one thread: the matrix is small, and a
+    /// sweep runs its passages in parallel.
+    fn solve(&mut self, rhs: &mut [f64]) {
+        if self.factored && self.refine(rhs) {
+            return;
+        }
+        self.lu.copy_from(view(&self.matrix));
+        partial_pivoting::factor::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.forward,
+            &mut self.backward,
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+            Default::default(),
+        );
+        self.factored = true;
+        self.lu_solve(rhs);
+    }
+
+    /// The defect correction of [`Self::solve`]; false (and `rhs` untouched) where it
+    /// does not converge.
+    fn refine(&mut self, rhs: &mut [f64]) -> bool {
+        let r = rhs.len();
+        let mut x = rhs.to_vec();
+        self.lu_solve(&mut x);
+        let allowed = refinements(r);
+        let mut previous = f64::INFINITY;
+        for k in 1..=allowed {
+            let mut defect = rhs.to_vec();
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut defect, r, 1),
+                Accum::Add,
+                view(&self.matrix),
+                MatRef::from_column_major_slice(&x, r, 1),
+                -1.0,
+                Par::Seq,
+            );
+            self.lu_solve(&mut defect);
+            let (mut size, mut step) = (0.0_f64, 0.0_f64);
+            for (x, d) in x.iter_mut().zip(&defect) {
+                *x += d;
+                size = size.max(x.abs());
+                step = step.max(d.abs());
+            }
+            if !step.is_finite() {
+                return false;
+            }
+            if step <= REFINED * size {
+                rhs.copy_from_slice(&x);
+                return true;
+            }
+            // The corrections still needed at the rate of the last two.
+            let rate = step / previous;
+            if rate >= 1.0 || k as f64 + (REFINED * size / step).ln() / rate.ln() > allowed as f64 {
+                return false;
+            }
+            previous = step;
+        }
+        false
+    }
+
+    /// (LU)⁻¹ `rhs` in place with the factors held.
+    fn lu_solve(&mut self, rhs: &mut [f64]) {
+        let r = rhs.len();
+        partial_pivoting::solve::solve_in_place_with_conj(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            PermRef::new_checked(&self.forward, &self.backward, r),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, r, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
     }
 }
 
@@ -1112,6 +1439,8 @@ pub struct ReducedTransient {
     /// Steps recorded together ([`RECOVERY_BLOCK`], or 1 for a live view).
     block: usize,
     growth: Growth,
+    /// The moving mass's effective matrix (unused without one).
+    effective: Effective,
 }
 
 impl ReducedTransient {
@@ -1179,6 +1508,7 @@ impl ReducedTransient {
             pending: Pending::default(),
             block: RECOVERY_BLOCK,
             growth,
+            effective: Effective::new(r),
         })
     }
 
@@ -1203,8 +1533,8 @@ impl ReducedTransient {
     }
 
     /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
-    /// Φᵀ) E F and the accelerations P_a Φ Q̈, then checks the growth and records them in
-    /// order.
+    /// Φᵀ) E F and the accelerations P_a Φ Q̈ (the fields only where the settings record
+    /// them), then checks the growth and records them in order.
     fn flush(&mut self) -> Result<(), SolverError> {
         let Pending {
             coordinates,
@@ -1213,50 +1543,39 @@ impl ReducedTransient {
             accelerations,
             steps,
         } = std::mem::take(&mut self.pending);
-        let k = steps.len();
-        if k == 0 {
+        if steps.is_empty() {
             return Ok(());
         }
         let m = &self.reduced;
-        let r = m.len();
-        let rows = m.rows.nrows();
-        let mut values = vec![0.0_f64; rows * k];
-        let mut out = MatMut::from_column_major_slice_mut(&mut values, rows, k);
-        mul(
-            out.rb_mut(),
-            Accum::Replace,
-            view(&m.rows),
-            MatRef::from_column_major_slice(&coordinates, r, k),
-        );
-        apply_forces(
-            &m.residual_sums,
-            &m.residual_rows,
-            m.weight_columns,
-            &weights,
-            interactions,
-            &mut values,
-        );
-        let a_rows = m.acceleration_rows.nrows();
-        let mut acc = vec![0.0; a_rows * k];
-        mul(
-            MatMut::from_column_major_slice_mut(&mut acc, a_rows, k),
-            Accum::Replace,
-            view(&m.acceleration_rows),
-            MatRef::from_column_major_slice(&accelerations, r, k),
-        );
-        let p = m.probe_rows;
-        for ((v, a), &(time, step)) in values
-            .chunks_exact(rows)
-            .zip(acc.chunks_exact(a_rows))
-            .zip(&steps)
-        {
-            self.growth
-                .check_largest(largest_magnitude(&v[p..]), time, step)?;
-            let bridge = &self.bridge;
-            self.record
-                .advance_with(|time, front| bridge.probes.sample(bridge, &v[..p], a, time, front));
-        }
-        Ok(())
+        let w = m.weight_columns;
+        let fields = (self.record.settings.record == Recording::All).then(|| {
+            m.fields.block(
+                w,
+                &coordinates,
+                &weights,
+                interactions.clone(),
+                &accelerations,
+            )
+        });
+        let (scalars, scalar_accelerations) =
+            m.scalars
+                .block(w, &coordinates, &weights, interactions, &accelerations);
+        let (fields, field_accelerations) = fields.unzip();
+        let bridge = &self.bridge;
+        let (record, growth) = (&mut self.record, &self.growth);
+        let mut steps = steps.iter();
+        m.each_step(
+            &scalars,
+            &scalar_accelerations,
+            fields.as_deref(),
+            field_accelerations.as_deref().unwrap_or_default(),
+            |d, a, nodes| {
+                let &(time, step) = steps.next().unwrap_or_else(|| unreachable!());
+                growth.check_largest(largest_magnitude(nodes), time, step)?;
+                record.advance_with(|time, front| m.sample(bridge, d, a, time, front));
+                Ok(())
+            },
+        )
     }
 
     /// Advances one time step.
@@ -1275,7 +1594,7 @@ impl ReducedTransient {
         let m = Arc::clone(&self.reduced);
         let load = &self.record.settings.load;
         let t_alpha = self.time + (1.0 - ga.alpha_f) * dt;
-        let loading = m.loading(load, t_alpha);
+        let loading = m.loading(load, t_alpha, true);
         let r = m.len();
         let (q0, v0, a0) = (self.q.as_slice(), self.v.as_slice(), self.a.as_slice());
         // Newmark's v_{n+1}, a_{n+1} of a trial q_{n+1}.
@@ -1314,12 +1633,13 @@ impl ReducedTransient {
             diagonal[i] = c_m + c_c * c + c_k * w2;
         }
         let correction = if loading.moves_mass() {
-            residual -= loading.interaction(&m, [&am, &vm, &qm]);
-            let mut effective = DMatrix::from_diagonal(&diagonal);
-            loading.add_effective(&m, &mut effective, [c_m, c_c, c_k]);
-            let lu = Mat::from_fn(r, r, |i, j| effective[(i, j)]).partial_piv_lu();
-            let x = lu.solve(faer::ColRef::from_slice(residual.as_slice()));
-            let x = DVector::from_iterator(r, x.iter().copied());
+            let effective = &mut self.effective;
+            effective.matrix.as_mut_slice().fill(0.0);
+            effective.matrix.set_diagonal(&diagonal);
+            residual -=
+                loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k], [&am, &vm, &qm]);
+            let mut x = residual;
+            effective.solve(x.as_mut_slice());
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(SolverError::Diverged {
                     time: t_next,
@@ -1341,7 +1661,7 @@ impl ReducedTransient {
             });
         }
         // The load's column forces at the new state: its weight and its interaction forces.
-        let at_end = m.loading(load, t_next);
+        let at_end = m.loading(load, t_next, false);
         let mut columns = vec![0.0; m.columns()];
         let pending = &mut self.pending;
         if self.growth.moving_mass {
@@ -1396,8 +1716,55 @@ impl Stepper for ReducedTransient {
         times: &[f64],
         _linearised: bool,
     ) -> Result<Vec<Sample>, SolverError> {
+        let settings = &self.record.settings;
         Ok(self
             .reduced
-            .quasi_static(bridge, &self.record.settings.load, times))
+            .quasi_static(bridge, &settings.load, times, settings.record))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::prelude::Solve;
+
+    /// A diagonally dominant non-symmetric matrix, its off-diagonal part scaled by `s`.
+    fn matrix(r: usize, s: f64) -> DMatrix<f64> {
+        DMatrix::from_fn(r, r, |i, j| {
+            if i == j {
+                40.0 + i as f64
+            } else {
+                s * ((3 * i + 7 * j) % 11) as f64 / (1.0 + (i as f64 - j as f64).powi(2))
+            }
+        })
+    }
+
+    #[test]
+    fn the_effective_solve_refines_a_kept_factorisation_to_the_direct_solution() {
+        let r = 72;
+        let b: Vec<f64> = (0..r).map(|i| (i as f64 * 0.7).sin()).collect();
+        let direct = |a: &DMatrix<f64>| {
+            let x = view(a).partial_piv_lu().solve(faer::ColRef::from_slice(&b));
+            x.iter().copied().collect::<Vec<f64>>()
+        };
+        let mut effective = Effective::new(r);
+        effective.matrix = matrix(r, 1.0);
+        let mut x = b.clone();
+        effective.solve(&mut x);
+        assert!(effective.factored);
+        // A matrix near the factored one is refined from its factors, to round-off; one
+        // far from it (the defect correction diverges) is factorised afresh.
+        for (a, refined) in [(matrix(r, 1.0001), true), (3.0 * matrix(r, 1.0), false)] {
+            effective.matrix = a.clone();
+            let mut x = b.clone();
+            let kept = effective.lu.clone();
+            effective.solve(&mut x);
+            assert_eq!(effective.lu == kept, refined);
+            let exact = direct(&a);
+            let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            for (x, e) in x.iter().zip(&exact) {
+                assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
+            }
+        }
     }
 }
