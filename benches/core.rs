@@ -158,6 +158,47 @@ fn reduced(c: &mut Criterion) {
     }
 }
 
+/// The visualiser's DAF curves of paper-300 (the four models at 50 speeds, ϑ = 0.02 …
+/// 1.0, the strip, on the reduced model, on their own threads as in the app), from a
+/// built bridge with no reduced model yet: until the first 8 points have arrived, and
+/// until every case has ended.
+#[cfg(feature = "gui")]
+fn curves(c: &mut Criterion) {
+    use tiedarch::analyses::sweep::Variant;
+    use tiedarch::app::curves::{self, Curves};
+    use tiedarch::app::load_choice::LoadChoice;
+    let v = Variant::new("paper-300", &[]).unwrap();
+    let scale = v.bridge.properties.as_ref().unwrap().speed_scale;
+    let thetas = curves::thetas(&LoadChoice::Strip, Some(scale), 1.0);
+    let mut until = |name: &str, points: usize| {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                // A fresh reduced-model cache each time, as after a new bridge.
+                let fresh = Variant {
+                    facts: ModalFacts::of(&v.bridge).unwrap(),
+                    ..v.clone()
+                };
+                let mut job = Curves::start(fresh, None, &thetas, scale, true);
+                let mut found = Vec::new();
+                while job.progress().is_some() && found.len() < points {
+                    job.poll(&mut found, std::time::Duration::ZERO, 0);
+                    std::thread::sleep(std::time::Duration::from_millis(1));
+                }
+                found.len()
+            })
+        });
+    };
+    until("paper-300 DAF curves, first 8 points", 8);
+    until("paper-300 DAF curves, every case (200)", usize::MAX);
+}
+
+#[cfg(feature = "gui")]
+criterion_group! {
+    name = app_curves;
+    config = Criterion::default().sample_size(10);
+    targets = curves
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
@@ -173,4 +214,7 @@ criterion_group! {
     config = Criterion::default().sample_size(10);
     targets = reduced
 }
+#[cfg(feature = "gui")]
+criterion_main!(benches, transits, reduced_passages, app_curves);
+#[cfg(not(feature = "gui"))]
 criterion_main!(benches, transits, reduced_passages);

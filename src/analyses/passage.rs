@@ -10,7 +10,7 @@ use super::spectrum;
 use crate::error::{Error, SolverError};
 use crate::solvers::reduced::{self, ReducedModel, ReducedTransient};
 use crate::solvers::transient::{
-    Method, StepOutcome, StepRule, Stepper, Transient, TransientSettings,
+    Method, Recording, StepOutcome, StepRule, Stepper, Transient, TransientSettings,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
@@ -154,7 +154,7 @@ pub struct PassageResult {
     pub diverged: Option<SolverError>,
     /// DAFs (None where the run diverged).
     pub dafs: Option<Dafs>,
-    /// DAF distributions (None where the run diverged).
+    /// DAF distributions (None where the run diverged or recorded the scalar probes alone).
     pub distributions: Option<Distributions>,
     /// Peaks of the amplitude spectrum of the girder acceleration at X1/L = 0.75.
     pub peaks: Vec<Peak>,
@@ -266,8 +266,9 @@ pub fn evaluate(
         let reference = transient.quasi_static(bridge, &times, linearised)?;
         let dead = &bridge.dead.hanger_forces;
         let dafs = dynamic_amplification::dafs(&history, &reference, dead);
-        let distributions =
-            dynamic_amplification::distributions(bridge, &history, &reference, dead);
+        // The fields are recorded only where everything is.
+        let distributions = (progress.record.settings.record == Recording::All)
+            .then(|| dynamic_amplification::distributions(bridge, &history, &reference, dead));
         let acc: Vec<f64> = history.iter().map(|s| s.girder_a3_075).collect();
         let peaks = match spectrum::amplitude_spectrum(&acc, progress.record.dt) {
             Ok(s) => {
@@ -286,7 +287,7 @@ pub fn evaluate(
             }
             Err(_) => Vec::new(),
         };
-        (Some(dafs), Some(distributions), reference, peaks)
+        (Some(dafs), distributions, reference, peaks)
     } else {
         (None, None, Vec::new(), Vec::new())
     };

@@ -10,7 +10,7 @@ use crate::loads::MovingLoad;
 use crate::loads::axle_train::{Axle, AxleTrain};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
-use crate::solvers::transient::{self, Method, Stepper, TransientSettings};
+use crate::solvers::transient::{self, Method, Recording, Stepper, TransientSettings};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -182,11 +182,8 @@ pub fn run_case_with(
     axles: Option<&[Axle]>,
     cancel: &dyn Fn() -> bool,
 ) -> Result<(Row, PassageResult), Error> {
-    let mut run = CaseRun::start(variant, case, axles)?;
-    if let Some(stepper) = run.stepper.as_mut() {
-        run.diverged = passage::step_to_end(stepper.as_mut(), cancel)?;
-        run.ended = true;
-    }
+    let mut run = CaseRun::start(variant, case, axles, Recording::All)?;
+    run.run_to_end(cancel)?;
     run.finish(variant)
 }
 
@@ -207,8 +204,14 @@ pub struct CaseRun {
 }
 
 impl CaseRun {
-    /// Prepares a case: its settings, the stability check, the stepper at rest.
-    pub fn start(variant: &Variant, case: &Case, axles: Option<&[Axle]>) -> Result<Self, Error> {
+    /// Prepares a case recording `record`: its settings, the stability check, the stepper
+    /// at rest.
+    pub fn start(
+        variant: &Variant,
+        case: &Case,
+        axles: Option<&[Axle]>,
+        record: Recording,
+    ) -> Result<Self, Error> {
         let start = web_time::Instant::now();
         let scenario = &variant.bridge.scenario;
         let (speed, theta) = variant.speed(case.speed)?;
@@ -246,6 +249,7 @@ impl CaseRun {
             lp_ratio = train.length() / variant.bridge.model.span;
             settings.load = MovingLoad::Axles(train);
         }
+        settings.record = record;
         let ga = transient::integrator(settings.rho_inf)?;
         let method = settings.method;
         // A strip with the centripetal term that covers the whole span: past the loaded
@@ -302,6 +306,16 @@ impl CaseRun {
             diverged: None,
             start,
         })
+    }
+
+    /// Steps the passage to its end; `Err` where `cancel` stopped it (polled between
+    /// steps).
+    pub fn run_to_end(&mut self, cancel: &dyn Fn() -> bool) -> Result<(), Error> {
+        if let Some(stepper) = self.stepper.as_mut().filter(|_| !self.ended) {
+            self.diverged = passage::step_to_end(stepper.as_mut(), cancel)?;
+            self.ended = true;
+        }
+        Ok(())
     }
 
     /// Advances the passage by one step; false once it has ended (or was never run).

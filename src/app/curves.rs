@@ -13,9 +13,10 @@
 use super::load_choice::LoadChoice;
 use super::solver::{DafPoint, SweepProgress};
 use crate::analyses::sweep::{Case, CaseRun, Row, Speed, Variant};
+use crate::error::Error;
 use crate::loads::axle_train::Axle;
 use crate::loads::moving_strip::MassModel;
-use crate::solvers::transient::Method;
+use crate::solvers::transient::{Method, Recording};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::Arc;
 #[cfg(not(target_arch = "wasm32"))]
@@ -52,25 +53,37 @@ pub fn thetas(load: &LoadChoice, speed_scale: Option<f64>, per_alpha: f64) -> Ve
         .collect()
 }
 
-/// The order of the cases over `speeds` speeds (ascending) and `models` models: the
-/// fastest speed first, then the others bit-reversed (halves, quarters, …), every model at
-/// a speed before the next speed.
+/// Where the curves start, as a fraction of the speed range: ϑ ≈ 0.4 for the strip,
+/// whose passages are short and whose reduced model is the base level, the quickest
+/// built (the fastest speeds need the highest cut-off, the slowest the most steps).
+pub const START: f64 = 0.4;
+
+/// The order of the cases over `speeds` speeds (ascending) and `models` models: from
+/// [`START`] of the range on, the speeds bit-reversed (halves, quarters, …, wrapping
+/// round), every model at a speed before the next speed.
 pub fn order(speeds: usize, models: usize) -> Vec<(usize, usize)> {
     let bits = usize::BITS - speeds.saturating_sub(1).leading_zeros();
-    let mut by_speed: Vec<usize> = (0..1usize << bits)
-        .map(|i| i.reverse_bits() >> (usize::BITS - bits))
+    let start = (START * speeds as f64) as usize;
+    (0..1usize << bits)
+        .map(|i| {
+            i.reverse_bits()
+                .checked_shr(usize::BITS - bits)
+                .unwrap_or(0)
+        })
         .filter(|&i| i < speeds)
-        .map(|i| speeds - 1 - i)
-        .collect();
-    by_speed.dedup();
-    by_speed
-        .into_iter()
+        .map(|i| (i + start) % speeds)
         .flat_map(|s| (0..models).map(move |m| (s, m)))
         .collect()
 }
 
-/// The curves' models.
-pub const MODELS: [MassModel; 4] = MassModel::ALL;
+/// The curves' models, cheapest first (NSA's convective point terms need the next
+/// cut-off, the largest reduced model at a speed).
+pub const MODELS: [MassModel; 4] = [
+    MassModel::Mfm,
+    MassModel::Sa,
+    MassModel::NsaC,
+    MassModel::Nsa,
+];
 
 /// One curve point's case at `speed` m/s: the reduced model, the scenario's strip length.
 fn case(model: MassModel, speed: f64) -> Case {
@@ -92,8 +105,15 @@ struct Point {
 }
 
 impl Point {
-    fn case(&self) -> Case {
-        case(self.model, self.speed)
+    /// Its passage at rest, recording the scalar probes alone (the curves plot nothing
+    /// else).
+    fn start(&self, variant: &Variant, axles: Option<&[Axle]>) -> Result<CaseRun, Error> {
+        CaseRun::start(
+            variant,
+            &case(self.model, self.speed),
+            axles,
+            Recording::Probes,
+        )
     }
 
     /// The case's row as a curve point (None where it was not run or diverged: the curve
@@ -201,14 +221,17 @@ impl Curves {
                         let Some(p) = cases.get(next.fetch_add(1, Ordering::Relaxed)) else {
                             return;
                         };
-                        let run = crate::analyses::sweep::run_case_with(
-                            variant,
-                            &p.case(),
-                            axles.as_deref(),
-                            &stop,
-                        );
+                        // A case that panics (a bug; its message is printed) ends as a gap,
+                        // so the curves' progress still reaches the end.
+                        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                            p.start(variant, axles.as_deref()).and_then(|mut run| {
+                                run.run_to_end(&stop)?;
+                                run.finish(variant)
+                            })
+                        }));
                         let found = run
                             .ok()
+                            .and_then(Result::ok)
                             .map_or((None, 0), |(row, _)| (p.of(&row), row.steps));
                         if stop() || sender.send(found).is_err() {
                             return;
@@ -259,7 +282,7 @@ impl Curves {
                             break;
                         };
                         *next += 1;
-                        match CaseRun::start(variant, &p.case(), axles.as_deref()) {
+                        match p.start(variant, axles.as_deref()) {
                             Ok(run) => *running = Some(Box::new((p, run))),
                             Err(_) => self.done += 1,
                         }
@@ -305,14 +328,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_order_visits_every_case_once_fastest_first() {
+    fn the_order_visits_every_case_once_from_the_start_on() {
         let o = order(50, 4);
         assert_eq!(o.len(), 200);
         let mut seen = o.clone();
         seen.sort();
         seen.dedup();
         assert_eq!(seen.len(), 200);
-        assert_eq!(o[0], (49, 0));
+        assert_eq!(o[0], (20, 0));
+        assert_eq!(order(1, 2), vec![(0, 0), (0, 1)]);
         // Coarse first: the first 8 speeds span the range.
         let first: Vec<usize> = o.iter().step_by(4).take(8).map(|c| c.0).collect();
         assert!(first.iter().any(|&s| s < 10) && first.iter().any(|&s| s > 40));

@@ -340,6 +340,10 @@ pub struct Budget {
     pub time: Duration,
     /// Most time steps per round (requested steps included).
     pub max_steps: usize,
+    /// Most time steps of the in-frame DAF curves' passages per round (after the
+    /// passage's): a curve's step costs tens of microseconds, the passage's drawing far
+    /// more.
+    pub curve_steps: usize,
 }
 
 impl Budget {
@@ -348,12 +352,14 @@ impl Budget {
     pub const THREAD: Self = Self {
         time: Duration::from_millis(20),
         max_steps: usize::MAX,
+        curve_steps: usize::MAX,
     };
     /// Inside a browser frame: about half a 60 Hz frame, and at most this many steps (under
     /// chromium's virtual time the clock stands still within a frame).
     pub const FRAME: Self = Self {
         time: Duration::from_millis(8),
         max_steps: 64,
+        curve_steps: 1024,
     };
 }
 
@@ -1110,7 +1116,7 @@ impl Worker {
         }
         if let Some(curves) = self.curves.as_mut() {
             let left = budget.time.saturating_sub(started.elapsed());
-            let (ended, steps) = curves.poll(&mut self.curve_points, left, budget.max_steps);
+            let (ended, steps) = curves.poll(&mut self.curve_points, left, budget.curve_steps);
             self.steps_since_publish += steps;
             changed |= steps > 0;
             if ended {
@@ -1348,6 +1354,7 @@ mod tests {
         let mut h = in_frame(Budget {
             time: Duration::from_secs(60),
             max_steps: 7,
+            curve_steps: 7,
         });
         h.pump();
         h.pump();
@@ -1367,6 +1374,7 @@ mod tests {
         let mut h = in_frame(Budget {
             time: Duration::from_secs(60),
             max_steps: 100,
+            curve_steps: 100,
         });
         h.pump();
         h.pump();
@@ -1399,6 +1407,7 @@ mod tests {
         let mut h = in_frame(Budget {
             time: Duration::from_secs(60),
             max_steps: 2_000,
+            curve_steps: 2_000,
         });
         h.pump();
         h.pump();
