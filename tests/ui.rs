@@ -87,11 +87,13 @@ fn mid_passage_nsa_0_38() {
 fn the_daf_curves_fill_in_the_background_up_to_the_stability_limit() {
     let mut h = harness_with(true);
     h.state_mut().view.tab = PlotTab::DafCurve;
-    let snap = h
-        .state()
-        .solver
-        .wait_for(WAIT, |s| s.sweep.is_none() && !s.daf_curve.is_empty());
-    assert!(snap.sweep.is_none(), "the curves did not end in {WAIT:?}");
+    let snap = h.state().solver.wait_for(WAIT, |s| {
+        s.curve_progress.is_none() && !s.daf_curve.is_empty()
+    });
+    assert!(
+        snap.curve_progress.is_none(),
+        "the curves did not end in {WAIT:?}"
+    );
     let limit = snap.stability_limit_theta.expect("paper-300 has a limit");
     assert!((limit - 0.546).abs() < 0.01, "{limit}");
     // MFM and SA at every speed; NSA and NSA-C only below the limit (not run past it).

@@ -11,7 +11,7 @@
 //! its shape after its first few points and fills in from there.
 
 use super::load_choice::LoadChoice;
-use super::solver::{DafPoint, SweepProgress};
+use super::solver::{CurveProgress, DafPoint};
 use crate::analyses::sweep::{Case, CaseRun, Row, Speed, Variant};
 use crate::error::Error;
 use crate::loads::axle_train::Axle;
@@ -85,17 +85,6 @@ pub const MODELS: [MassModel; 4] = [
     MassModel::Nsa,
 ];
 
-/// One curve point's case at `speed` m/s: the reduced model, the scenario's strip length.
-fn case(model: MassModel, speed: f64) -> Case {
-    Case {
-        model,
-        speed: Speed::MetresPerSecond(speed),
-        lp_ratio: None,
-        linearised: true,
-        method: Some(Method::Modal),
-    }
-}
-
 /// A curve's case: model, speed as ϑ and in m/s.
 #[derive(Debug, Clone, Copy)]
 struct Point {
@@ -105,12 +94,18 @@ struct Point {
 }
 
 impl Point {
-    /// Its passage at rest, recording the scalar probes alone (the curves plot nothing
-    /// else).
+    /// Its passage at rest on the reduced model with the scenario's strip length (or the
+    /// train), recording the scalar probes alone (the curves plot nothing else).
     fn start(&self, variant: &Variant, axles: Option<&[Axle]>) -> Result<CaseRun, Error> {
         CaseRun::start(
             variant,
-            &case(self.model, self.speed),
+            &Case {
+                model: self.model,
+                speed: Speed::MetresPerSecond(self.speed),
+                lp_ratio: None,
+                linearised: true,
+                method: Some(Method::Modal),
+            },
             axles,
             Recording::Probes,
         )
@@ -306,8 +301,8 @@ impl Curves {
     }
 
     /// How far they are (None once every case has ended).
-    pub fn progress(&self) -> Option<SweepProgress> {
-        (self.done < self.total).then_some(SweepProgress {
+    pub fn progress(&self) -> Option<CurveProgress> {
+        (self.done < self.total).then_some(CurveProgress {
             done: self.done,
             total: self.total,
         })

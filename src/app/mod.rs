@@ -451,7 +451,7 @@ impl eframe::App for TiedArchApp {
         let busy = matches!(
             snap.status,
             solver::RunStatus::Playing | solver::RunStatus::Building
-        ) || snap.sweep.is_some();
+        ) || snap.curve_progress.is_some();
         if self.view.tab == PlotTab::Modes && self.view.animate_mode && !self.deterministic {
             ui.ctx().request_repaint();
         } else if busy && !self.deterministic {
@@ -467,7 +467,7 @@ impl eframe::App for TiedArchApp {
         if self.frame_log && self.last_frame_log.elapsed().as_secs_f32() > 1.0 {
             self.last_frame_log = Instant::now();
             eprintln!(
-                "frame: cpu {:.2} ms mean, {:.2} ms max; ui {:.2} ms mean, {:.2} ms max; interval {:.1} ms mean, {:.1} ms max; over {} frames; solver {:.0} steps/s; sweep {:?}",
+                "frame: cpu {:.2} ms mean, {:.2} ms max; ui {:.2} ms mean, {:.2} ms max; interval {:.1} ms mean, {:.1} ms max; over {} frames; solver {:.0} steps/s; curves {:?}",
                 self.stats.frame.mean,
                 self.stats.frame.max,
                 self.stats.ui.mean,
@@ -476,7 +476,7 @@ impl eframe::App for TiedArchApp {
                 self.stats.interval.max,
                 self.stats.ui.recent.len(),
                 snap.steps_per_second,
-                snap.sweep
+                snap.curve_progress
             );
         }
     }

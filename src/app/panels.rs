@@ -155,7 +155,7 @@ pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
                 snap.steps_per_second
             ));
         }
-        if let Some(s) = snap.sweep {
+        if let Some(s) = snap.curve_progress {
             ui.separator();
             ui.label(format!("curves {}/{}", s.done, s.total));
         }

@@ -323,7 +323,7 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             ),
             _ => String::new(),
         };
-        match (snap.sweep, snap.curves) {
+        match (snap.curve_progress, snap.curves) {
             (Some(s), _) => ui.label(format!(
                 "curves: {}/{} passages ({what}, reduced model)",
                 s.done, s.total

@@ -206,7 +206,7 @@ impl DafPoint {
 
 /// Progress of the curves.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SweepProgress {
+pub struct CurveProgress {
     /// Runs done.
     pub done: usize,
     /// Runs in all.
@@ -263,7 +263,7 @@ pub struct Snapshot {
     /// The DAF-versus-ϑ points: the curves' passages and the finished runs'.
     pub daf_curve: Arc<Vec<DafPoint>>,
     /// The curves' progress while they are computed.
-    pub sweep: Option<SweepProgress>,
+    pub curve_progress: Option<CurveProgress>,
     /// Whether the DAF curves are computed in the background (else the curve holds the
     /// finished runs' points only).
     pub curves: bool,
@@ -308,7 +308,7 @@ impl Snapshot {
             reference: Arc::new(History::default()),
             hanger_daf: Arc::new(Vec::new()),
             daf_curve: Arc::new(Vec::new()),
-            sweep: None,
+            curve_progress: None,
             curves: false,
             stability_limit_theta: None,
             steps_per_second: 0.0,
@@ -1244,7 +1244,7 @@ impl Worker {
         s.playback_rate = self.rate;
         s.comparing = self.compare;
         s.comparison = Arc::new(self.companions.iter().map(Companion::track).collect());
-        s.sweep = self.curves.as_ref().and_then(Curves::progress);
+        s.curve_progress = self.curves.as_ref().and_then(Curves::progress);
         s.curves = self.curve_driver != CurveDriver::Off;
         if let Some(run) = self.run.as_ref() {
             let state = run.stepper.state();
@@ -1382,16 +1382,16 @@ mod tests {
         for _ in 0..100_000 {
             h.pump();
             let s = h.latest();
-            if !s.daf_curve.is_empty() && s.sweep.is_some() {
+            if !s.daf_curve.is_empty() && s.curve_progress.is_some() {
                 partial = true;
             }
-            if s.sweep.is_none() {
+            if s.curve_progress.is_none() {
                 break;
             }
         }
         let s = h.latest();
         assert!(partial, "points appeared while the curves went on");
-        assert!(s.sweep.is_none(), "the curves ended");
+        assert!(s.curve_progress.is_none(), "the curves ended");
         // The beam has no stability limit in the way: every model at every speed.
         assert_eq!(s.daf_curve.len(), curves::SPEEDS * curves::MODELS.len());
         assert!(
@@ -1421,7 +1421,11 @@ mod tests {
         h.send(Command::SetRun(settings));
         h.pump();
         let s = h.latest();
-        assert!(s.sweep.is_some_and(|p| p.done <= 4), "{:?}", s.sweep);
+        assert!(
+            s.curve_progress.is_some_and(|p| p.done <= 4),
+            "{:?}",
+            s.curve_progress
+        );
         assert!(s.daf_curve.len() <= 4);
     }
 

@@ -349,7 +349,7 @@ fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect
         "data-steps-per-second",
         &format!("{:.1}", snap.steps_per_second),
     );
-    let (done, total) = snap.sweep.map_or((0, 0), |p| (p.done, p.total));
+    let (done, total) = snap.curve_progress.map_or((0, 0), |p| (p.done, p.total));
     set("data-curves-done", &done.to_string());
     set("data-curves-total", &total.to_string());
     set("data-curve-points", &snap.daf_curve.len().to_string());
