@@ -1064,6 +1064,10 @@ fn sweep_rows(
         .map(|&v| Variant::new(scenario, &combos[v]))
         .collect::<Result<_, _>>()?;
     let variant = |v: usize| used.binary_search(&v).map(|i| &built[i]);
+    built.par_iter().zip(&used).try_for_each(|(variant, &v)| {
+        let of_variant = selected.iter().map(|&c| &cases[c]).filter(|(w, _)| *w == v);
+        sweep::prepare(variant, of_variant.map(|(_, case)| (case, None)))
+    })?;
     let stop = Arc::new(AtomicBool::new(false));
     let handler_stop = Arc::clone(&stop);
     // A second handler cannot be installed (e.g. in tests); the sweep then just runs on.

@@ -8,12 +8,15 @@ mod moving_load_series;
 use moving_load_series::moving_force_midspan_daf;
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
+use tiedarch::analyses::modal;
 use tiedarch::analyses::passage;
 use tiedarch::analyses::responses::Sample;
 use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
+use tiedarch::model::symmetry::Mirror;
 use tiedarch::scenario::Method;
+use tiedarch::solvers::eigen;
 use tiedarch::solvers::reduced::{RECOVERY_BLOCK, ReducedModel, ReducedTransient};
 use tiedarch::solvers::transient::{Recording, StepOutcome, TransientSettings};
 
@@ -112,17 +115,80 @@ fn modal_agrees_with_the_direct_solver_for_every_linear_model() {
     }
 }
 
+/// Every mode of the bridge by the generic Lanczos run (no symmetry used) that is
+/// symmetric about the vertical plane (S φ = φ), as ω².
+fn symmetric_modes(v: &Variant) -> Vec<f64> {
+    let bridge = &v.bridge;
+    let mirror = Mirror::of(&bridge.model).expect("the beam is mirror-symmetric");
+    let n = bridge.model.n_equations;
+    let all = eigen::lowest_modes(bridge.tangent(), &bridge.mass, n, modal::SHIFT).unwrap();
+    assert_eq!(all.values.len(), n);
+    all.values
+        .iter()
+        .zip(&all.vectors)
+        .filter(|(_, phi)| {
+            let image = mirror.reflect(phi);
+            let size = phi.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+            phi.iter()
+                .zip(&image)
+                .all(|(a, b)| (a - b).abs() < 1e-6 * size)
+        })
+        .map(|(w2, _)| *w2)
+        .collect()
+}
+
+#[test]
+fn the_symmetric_lanczos_run_finds_the_symmetric_modes_of_the_whole_spectrum() {
+    // A centred load on a mirror-symmetric bridge reaches its symmetric modes alone: the
+    // reduced model looks for those only. They must be exactly those of the generic run
+    // over every mode, and a lower cut-off restricted from a higher one must be the model
+    // built there.
+    let v = beam(&[]);
+    let symmetric = symmetric_modes(&v);
+    let all = v.bridge.model.n_equations;
+    assert!(
+        symmetric.len() < all,
+        "{} of {all} modes symmetric",
+        symmetric.len()
+    );
+    let cutoff = 40.0;
+    let limit = (2.0 * std::f64::consts::PI * cutoff).powi(2);
+    let below: Vec<f64> = symmetric.into_iter().filter(|&w2| w2 < limit).collect();
+    let built = ReducedModel::new(&v.bridge, cutoff).unwrap();
+    assert_eq!(built.modes_below_cutoff(), below.len());
+    for w2 in &built.omega2 {
+        let nearest = below
+            .iter()
+            .map(|b| (b / w2 - 1.0).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-9,
+            "ω² = {w2}: {nearest:.2e} off the generic run"
+        );
+    }
+    let restricted = ReducedModel::new(&v.bridge, 4.0 * cutoff)
+        .unwrap()
+        .restricted(&v.bridge, cutoff)
+        .unwrap();
+    assert_eq!(restricted.modes_below_cutoff(), built.modes_below_cutoff());
+    assert_eq!(restricted.len(), built.len());
+    assert_eq!(restricted.columns(), built.columns());
+    for (a, b) in restricted.omega2.iter().zip(&built.omega2) {
+        assert!((a / b - 1.0).abs() < 1e-9, "{a} against {b}");
+    }
+}
+
 #[test]
 fn all_modes_reproduce_the_direct_solver_and_fewer_converge_to_it() {
     // With every mode the modal equations are the direct ones in other coordinates: the
     // DAFs agree to the direct solver's Newton tolerance. Fewer modes (static correction
     // on) approach that as the cut-off rises.
     let v = beam(&[]);
-    let n = v.bridge.model.n_equations;
     let everything = ReducedModel::new(&v.bridge, 1e6).unwrap();
     assert_eq!(
-        everything.modes_below_cutoff, n,
-        "all {n} modes lie below 1 MHz"
+        everything.modes_below_cutoff(),
+        symmetric_modes(&v).len(),
+        "every symmetric mode lies below 1 MHz"
     );
     let direct = dafs(&v, MassModel::Sa, 0.5, 0.5, Method::Direct);
     let mut errors = Vec::new();

@@ -212,6 +212,20 @@ pub fn static_passage(variant: &Variant, train: &Train) -> Result<Vec<Sample>, S
     dynamic_amplification::quasi_static(bridge, &load, &times, true)
 }
 
+/// The settings of a linearised passage of a train at `speed` m/s with the spec's model
+/// and method.
+fn point_settings(
+    variant: &Variant,
+    train: &Train,
+    speed: f64,
+    spec: &EnvelopeSpec,
+) -> TransientSettings {
+    TransientSettings {
+        method: spec.method,
+        ..TransientSettings::train(&variant.bridge, train, spec.model.terms(), speed, true)
+    }
+}
+
 /// One linearised passage of a train at `speed` m/s with the spec's model and method, and
 /// its evaluation against the train's static passage `reference`.
 pub fn run_point(
@@ -224,10 +238,7 @@ pub fn run_point(
     cancel: &dyn Fn() -> bool,
 ) -> Result<Point, Error> {
     let start = web_time::Instant::now();
-    let settings = TransientSettings {
-        method: spec.method,
-        ..TransientSettings::train(&variant.bridge, train, spec.model.terms(), speed, true)
-    };
+    let settings = point_settings(variant, train, speed, spec);
     let cutoff = (spec.method == Method::Modal)
         .then(|| reduced::cutoff_hz(&settings, variant.facts.rule, variant.bridge.model.span));
     let mut stepper = variant.facts.stepper(&variant.bridge, settings)?;
@@ -350,6 +361,11 @@ pub fn run_points(
     let cases: Vec<(usize, f64)> = (0..trains.len())
         .flat_map(|t| spec.speeds_mps.iter().map(move |&v| (t, v)))
         .collect();
+    let settings: Vec<TransientSettings> = cases
+        .iter()
+        .map(|&(t, v)| point_settings(variant, &spec.trains[trains[t]], v, spec))
+        .collect();
+    variant.facts.prepare_reduced(&variant.bridge, &settings)?;
     let results: Vec<Result<Point, Error>> = cases
         .par_iter()
         .map(|&(t, v)| {

@@ -64,6 +64,8 @@ impl ModalFacts {
     }
 
     /// The reduced model on the modes below `cutoff_hz`: built on first use, then shared.
+    /// A front end that runs cases at several cut-offs asks for the highest first: the
+    /// others are then restricted from it ([`ReducedModel::restricted`]).
     pub fn reduced(
         &self,
         bridge: &PrestressedBridge,
@@ -87,9 +89,42 @@ impl ModalFacts {
         if let Some(m) = model.as_ref() {
             return Ok(Arc::clone(m));
         }
-        let built = Arc::new(ReducedModel::new(bridge, cutoff_hz)?);
+        // From the lowest higher cut-off built so far, where there is one (a slot being
+        // built is passed over), without a Lanczos run of its own.
+        let higher = {
+            let slots = self.reduced.lock().unwrap_or_else(|e| e.into_inner());
+            slots
+                .iter()
+                .filter(|(c, _)| *c > cutoff_hz)
+                .filter_map(|(c, s)| Some((*c, s.try_lock().ok()?.as_ref().map(Arc::clone)?)))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, m)| m)
+        };
+        let built = Arc::new(match higher {
+            Some(m) => m.restricted(bridge, cutoff_hz)?,
+            None => ReducedModel::new(bridge, cutoff_hz)?,
+        });
         *model = Some(Arc::clone(&built));
         Ok(built)
+    }
+
+    /// Builds the reduced model that the runs of `settings` need at the highest cut-off
+    /// (those on the reduced model), so that every lower one is restricted from it
+    /// instead of running Lanczos on its own ([`Self::reduced`]).
+    pub fn prepare_reduced<'a>(
+        &self,
+        bridge: &PrestressedBridge,
+        settings: impl IntoIterator<Item = &'a TransientSettings>,
+    ) -> Result<(), Error> {
+        let highest = settings
+            .into_iter()
+            .filter(|s| s.method == Method::Modal)
+            .map(|s| reduced::cutoff_hz(s, self.rule, bridge.model.span))
+            .reduce(f64::max);
+        match highest {
+            Some(cutoff) => self.reduced(bridge, cutoff).map(drop),
+            None => Ok(()),
+        }
     }
 
     /// The stepper of a run: [`Transient`], or [`ReducedTransient`] on this bridge's

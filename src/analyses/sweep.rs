@@ -92,6 +92,76 @@ pub struct Case {
     pub method: Option<Method>,
 }
 
+/// What a case runs: its transient settings, speed (m/s), ϑ (where the scenario has
+/// one) and L_p / L (the train's length over the span for a train).
+struct CaseSettings {
+    settings: TransientSettings,
+    speed: f64,
+    theta: Option<f64>,
+    lp_ratio: f64,
+}
+
+impl Case {
+    /// Its settings on `variant`, with the scenario's strip or a train of `axles`.
+    fn settings(&self, variant: &Variant, axles: Option<&[Axle]>) -> Result<CaseSettings, Error> {
+        let scenario = &variant.bridge.scenario;
+        let (speed, theta) = variant.speed(self.speed)?;
+        let lp_ratio = self.lp_ratio.unwrap_or(scenario.load.lp_ratio);
+        if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
+            return Err(InputError::invalid(
+                "--lp-ratio",
+                lp_ratio,
+                "a number greater than 0 and at most 10",
+            )
+            .into());
+        }
+        let mut settings = TransientSettings::strip(
+            &variant.bridge,
+            self.model.terms(),
+            speed,
+            lp_ratio,
+            self.linearised,
+        );
+        if let Some(method) = self.method {
+            settings.method = method;
+        }
+        // The reduced model is of the linearised models: it implies a frozen tangent.
+        settings.linearised = self.linearised || settings.method == Method::Modal;
+        let mut lp_ratio = lp_ratio;
+        if let Some(axles) = axles {
+            let train = AxleTrain {
+                axles: axles.to_vec(),
+                speed,
+                eccentricity: scenario.load.eccentricity,
+                gravity: scenario.steel.gravity,
+                terms: self.model.terms(),
+            };
+            lp_ratio = train.length() / variant.bridge.model.span;
+            settings.load = MovingLoad::Axles(train);
+        }
+        Ok(CaseSettings {
+            settings,
+            speed,
+            theta,
+            lp_ratio,
+        })
+    }
+}
+
+/// Builds the reduced model the `cases` (on `variant`, each with the strip or a train of
+/// its axles) need at the highest cut-off ([`ModalFacts::prepare_reduced`]). A case that
+/// cannot be set up is passed over (it fails with its own error when run).
+pub fn prepare<'a>(
+    variant: &Variant,
+    cases: impl IntoIterator<Item = (&'a Case, Option<&'a [Axle]>)>,
+) -> Result<(), Error> {
+    let settings: Vec<TransientSettings> = cases
+        .into_iter()
+        .filter_map(|(case, axles)| Some(case.settings(variant, axles).ok()?.settings))
+        .collect();
+    variant.facts.prepare_reduced(&variant.bridge, &settings)
+}
+
 /// A case's result row: the fields of `tiedarch run --json` (read back from shard files).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Row {
@@ -214,41 +284,13 @@ impl CaseRun {
     ) -> Result<Self, Error> {
         let start = web_time::Instant::now();
         let scenario = &variant.bridge.scenario;
-        let (speed, theta) = variant.speed(case.speed)?;
-        let lp_ratio = case.lp_ratio.unwrap_or(scenario.load.lp_ratio);
-        if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
-            return Err(InputError::invalid(
-                "--lp-ratio",
-                lp_ratio,
-                "a number greater than 0 and at most 10",
-            )
-            .into());
-        }
-        let mut settings = TransientSettings::strip(
-            &variant.bridge,
-            case.model.terms(),
+        let CaseSettings {
+            mut settings,
             speed,
+            theta,
             lp_ratio,
-            case.linearised,
-        );
-        if let Some(method) = case.method {
-            settings.method = method;
-        }
-        // The reduced model is of the linearised models: it implies a frozen tangent.
-        let linearised = case.linearised || settings.method == Method::Modal;
-        settings.linearised = linearised;
-        let mut lp_ratio = lp_ratio;
-        if let Some(axles) = axles {
-            let train = AxleTrain {
-                axles: axles.to_vec(),
-                speed,
-                eccentricity: scenario.load.eccentricity,
-                gravity: scenario.steel.gravity,
-                terms: case.model.terms(),
-            };
-            lp_ratio = train.length() / variant.bridge.model.span;
-            settings.load = MovingLoad::Axles(train);
-        }
+        } = case.settings(variant, axles)?;
+        let linearised = settings.linearised;
         settings.record = record;
         let ga = transient::integrator(settings.rho_inf)?;
         let method = settings.method;

@@ -2,6 +2,7 @@
 //! from every element's degrees of freedom to the independent equations.
 
 pub mod builder;
+pub mod symmetry;
 
 use crate::elements::beam::Mat12;
 use crate::elements::cable::CableSection;

@@ -65,6 +65,17 @@ pub struct Job {
 }
 
 impl Job {
+    /// The case it runs.
+    fn case(&self) -> Case {
+        Case {
+            model: self.model,
+            speed: Speed::Theta(self.theta),
+            lp_ratio: Some(self.lp_ratio),
+            linearised: self.solver.linearised(),
+            method: Some(self.solver.method()),
+        }
+    }
+
     /// A job; `sets` are sorted so that the same variant has one key.
     pub fn new(
         sets: &[String],
@@ -216,14 +227,7 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
 }
 
 fn outcome(job: &Job, key: String, variant: &Variant) -> Result<Outcome, Error> {
-    let case = Case {
-        model: job.model,
-        speed: Speed::Theta(job.theta),
-        lp_ratio: Some(job.lp_ratio),
-        linearised: job.solver.linearised(),
-        method: Some(job.solver.method()),
-    };
-    let (row, result) = sweep::run_case(variant, &case, &|| false)?;
+    let (row, result) = sweep::run_case(variant, &job.case(), &|| false)?;
     let diverged = result.diverged.is_some();
     let trace = job.history.then(|| Trace {
         t: result.history.iter().map(|s| s.time).collect(),
@@ -393,6 +397,17 @@ fn compute(
         .map(|sets| Variant::new(scenario, sets))
         .collect();
     let variants: Variants = needed.into_iter().zip(built).collect();
+    // Each variant's highest reduced model first; a failure is the cases' own to report.
+    variants.par_iter().for_each(|(sets, variant)| {
+        if let Ok(v) = variant {
+            let cases: Vec<Case> = todo
+                .iter()
+                .filter(|(job, _, _)| &job.sets == sets)
+                .map(|(job, _, _)| job.case())
+                .collect();
+            let _ = sweep::prepare(v, cases.iter().map(|c| (c, None)));
+        }
+    });
     let bar = if progress {
         let bar = indicatif::ProgressBar::new(todo.len() as u64);
         bar.set_style(

@@ -44,6 +44,20 @@ fn start_vector(m: &SparseMatrix, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// Which modes [`lanczos`] looks for.
+#[derive(Clone, Copy)]
+pub enum Subspace<'a> {
+    /// Every mode.
+    Whole,
+    /// Those in the range of this projector P (applied in place), which must be
+    /// M-orthogonal and commute with M⁻¹K: the symmetric part of a symmetry of the
+    /// structure. Lanczos applied to Px stays in P's range in exact arithmetic; in
+    /// floating point the modes outside it grow back from round-off unless every new
+    /// direction is projected, as here. Where the range is exhausted the run ends with
+    /// every one of its modes.
+    Invariant(&'a dyn Fn(&mut [f64])),
+}
+
 /// Which eigenpairs [`lanczos`] is asked for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Wanted {
@@ -61,10 +75,11 @@ pub fn lowest_modes(
     count: usize,
     shift: f64,
 ) -> Result<Eigenpairs, SolverError> {
-    lanczos(k, m, Wanted::Count(count), shift)
+    lanczos(k, m, Wanted::Count(count), shift, Subspace::Whole)
 }
 
-/// The eigenpairs of K φ = ω² M φ above the shift σ that `wanted` names, ascending.
+/// The eigenpairs of K φ = ω² M φ above the shift σ that `wanted` names, ascending, of
+/// those in `subspace`.
 ///
 /// The Lanczos basis Q and M Q are kept as column-major matrices, so that the full
 /// reorthogonalisation (classical Gram-Schmidt, twice) and the Ritz vectors are dense
@@ -74,6 +89,7 @@ pub fn lanczos(
     m: &SparseMatrix,
     wanted: Wanted,
     shift: f64,
+    subspace: Subspace<'_>,
 ) -> Result<Eigenpairs, SolverError> {
     let n = k.nrows();
     let mut solver = LinearSolver::new();
@@ -82,6 +98,9 @@ pub fn lanczos(
     let op = |x: &[f64]| {
         let mut y = multiply(m, x);
         factorization.solve_in_place(&mut y);
+        if let Subspace::Invariant(project) = subspace {
+            project(&mut y);
+        }
         y
     };
     // Lanczos basis Q (M-orthonormal), M Q, column-major, and the tridiagonal coefficients.
@@ -89,8 +108,12 @@ pub fn lanczos(
     let mut m_basis: Vec<f64> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
-    let mut w = op(&start_vector(m, 0));
+    let fresh = |seed: u64| op(&start_vector(m, seed));
+    let mut w = fresh(0);
     let mut seed = 1;
+    // Set where no fresh start reaches a new direction of the subspace: the run has all of
+    // it.
+    let mut exhausted = false;
     let step = |j: usize| match wanted {
         Wanted::Count(count) => count.max(10),
         // How many modes lie below the limit is not known: checks a quarter apart.
@@ -133,47 +156,60 @@ pub fn lanczos(
             }
         }
     };
+    // Set where the next basis vector starts a new block (a fresh start after an invariant
+    // subspace): it is coupled to the one before by β = 0.
+    let mut restarted = false;
     loop {
         orthogonalise(&mut w, &basis, &m_basis);
         let mw = multiply(m, &w);
         let norm = dot(&w, &mw).max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        if !basis.is_empty() && norm <= 1e-12 * scale {
-            // An invariant subspace: restart with a fresh vector (the block decouples).
-            if let Some(b) = beta.last_mut() {
-                *b = 0.0;
+        if !exhausted && !basis.is_empty() && norm <= 1e-12 * scale {
+            // An invariant subspace: restart with a fresh vector (the block decouples),
+            // or, where fresh starts give nothing new in a subspace, end with all of it.
+            match subspace {
+                Subspace::Invariant(_) if seed > 2 => exhausted = true,
+                _ if seed > 50 => {
+                    return Err(SolverError::Singular {
+                        what: "Lanczos".into(),
+                        detail: "no new direction".into(),
+                    });
+                }
+                _ => {
+                    w = fresh(seed);
+                    seed += 1;
+                    restarted = true;
+                    continue;
+                }
             }
-            w = op(&start_vector(m, seed));
-            seed += 1;
-            if seed > 50 {
-                return Err(SolverError::Singular {
-                    what: "Lanczos".into(),
-                    detail: "no new direction".into(),
-                });
+        }
+        if !exhausted {
+            if !basis.is_empty() {
+                beta.push(if restarted { 0.0 } else { norm });
             }
-            continue;
+            restarted = false;
+            basis.extend(w.iter().map(|x| x / norm));
+            m_basis.extend(mw.iter().map(|x| x / norm));
+            let j = basis.len() / n;
+            w = op(&basis[(j - 1) * n..]);
+            let a = dot(&w, &m_basis[(j - 1) * n..]);
+            alpha.push(a);
+            // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for
+            // the full reorthogonalisation is then round-off, removed in one pass.
+            let q = &basis[(j - 1) * n..];
+            w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+            if let (Some(b), true) = (beta.last(), j > 1) {
+                let previous = &basis[(j - 2) * n..(j - 1) * n];
+                w.iter_mut()
+                    .zip(previous)
+                    .for_each(|(wi, qi)| *wi -= b * qi);
+            }
         }
-        if !basis.is_empty() {
-            beta.push(norm);
-        }
-        basis.extend(w.iter().map(|x| x / norm));
-        m_basis.extend(mw.iter().map(|x| x / norm));
         let j = basis.len() / n;
-        w = op(&basis[(j - 1) * n..]);
-        let a = dot(&w, &m_basis[(j - 1) * n..]);
-        alpha.push(a);
-        // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for the
-        // full reorthogonalisation is then round-off, removed in one pass.
-        let q = &basis[(j - 1) * n..];
-        w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
-        if let (Some(b), true) = (beta.last(), j > 1) {
-            let previous = &basis[(j - 2) * n..(j - 1) * n];
-            w.iter_mut()
-                .zip(previous)
-                .for_each(|(wi, qi)| *wi -= b * qi);
-        }
-        if j >= next_check || j == n {
-            let last_beta = {
+        if exhausted || j >= next_check || j == n {
+            let last_beta = if exhausted {
+                0.0
+            } else {
                 let mut r = w.clone();
                 orthogonalise(&mut r, &basis, &m_basis);
                 dot(&r, &multiply(m, &r)).max(0.0).sqrt()
@@ -208,10 +244,11 @@ pub fn lanczos(
                 Wanted::Count(count) => take == count.min(n),
                 Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
             };
-            let converged = enough
-                && chosen
-                    .iter()
-                    .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
+            let converged = exhausted
+                || enough
+                    && chosen
+                        .iter()
+                        .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
             if converged || j == n {
                 let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
                 let mut vectors = Mat::<f64>::zeros(n, take);

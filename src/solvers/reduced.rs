@@ -32,9 +32,9 @@
 //! girder at that instant, its weight and the moving mass's interaction forces
 //! −(M_ns ä + C_ns u̇ + K_ns u) at the modal state.
 
-use super::eigen::{self, Wanted};
+use super::eigen::{self, Subspace, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
-use super::linear::dot;
+use super::linear::{dot, multiply};
 use super::transient::{
     Growth, Progress, Record, Recording, Schedule, State, StepOutcome, StepRule, Stepper,
     TransientSettings, integrator,
@@ -47,6 +47,8 @@ use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::track_rows;
+use crate::model::Model;
+use crate::model::symmetry::Mirror;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
@@ -76,6 +78,10 @@ pub const CROSSING_MULTIPLE: f64 = 6.5;
 /// +0.27 %; at ϑ = 2.66, +5.49 % and +1.8 % (still short: the test excepts it). At
 /// ϑ = 0.38 both multiples give the base level.
 pub const MASS_CROSSING_MULTIPLE: f64 = 10.0;
+
+/// The stiffness and the mass commute with the bridge's mirror to this round-off,
+/// relative to their products' size.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
 
 /// The largest cut-off accepted, Hz.
 pub const MAX_CUTOFF_HZ: f64 = 1e6;
@@ -171,8 +177,11 @@ struct RunningSums {
 pub struct ReducedModel {
     /// The cut-off, Hz.
     pub cutoff_hz: f64,
-    /// Modes below the cut-off, before the ones the track line cannot reach were left out.
-    pub modes_below_cutoff: usize,
+    /// ω² of the modes found below the cut-off (for a centred load on a mirror-symmetric
+    /// bridge the symmetric ones alone), before those the track line cannot reach were
+    /// left out, ascending, and their shapes: a lower cut-off's model is made of these
+    /// ([`Self::restricted`]).
+    found: (Vec<f64>, DMatrix<f64>),
     /// ω² of every mode kept, ascending, (rad/s)².
     pub omega2: Vec<f64>,
     /// Their mass-normalised shapes, one column per mode (equations × modes).
@@ -340,19 +349,88 @@ fn integrate(xa: f64, xb: f64, length: f64, mut f: impl FnMut(f64, f64)) {
     }
 }
 
+/// The girder elements in X1 order: the track line's.
+fn track_girder(model: &Model) -> Vec<usize> {
+    let mut girder: Vec<usize> = model.girder_elements.clone();
+    let x0 = |el: usize| model.nodes[model.beams[el].nodes[0]].position.x;
+    girder.sort_by(|&a, &b| x0(a).total_cmp(&x0(b)));
+    girder
+}
+
+/// The local dofs of a girder element that a track-line force at eccentricity `e`
+/// reaches in the `active` directions (the test functions' support).
+fn track_reach(e: f64, active: [bool; 3]) -> [bool; 12] {
+    let s = BeamShape::at(0.37, 1.0);
+    let (n, _, _) = track_rows(&s, e);
+    let mut reach = [false; 12];
+    for i in (0..3).filter(|&i| active[i]) {
+        for (d, v) in n[i].iter().enumerate() {
+            reach[d] |= *v != 0.0;
+        }
+    }
+    reach
+}
+
+/// The equations the local dofs `reach` of girder element `el` scatter to, each with the
+/// row that takes a local force vector to that equation's global force.
+fn scatter_rows(model: &Model, el: usize, reach: [bool; 12]) -> Vec<(usize, Row12)> {
+    let s = &model.beam_scatter[el];
+    let t = beam::transformation(&model.beams[el].rotation);
+    let tm = t.transpose() * &s.map;
+    s.equations
+        .iter()
+        .enumerate()
+        .map(|(j, &eq)| {
+            let row = Row12::from_fn(|i, _| if reach[i] { tm[(i, j)] } else { 0.0 });
+            (eq, row)
+        })
+        .filter(|(_, row)| row.iter().any(|v| *v != 0.0))
+        .collect()
+}
+
+/// Every equation the local dofs `reach` of the `girder` elements scatter to, ascending.
+fn track_equations(model: &Model, girder: &[usize], reach: [bool; 12]) -> Vec<usize> {
+    let mut eqs: Vec<usize> = girder
+        .iter()
+        .flat_map(|&el| scatter_rows(model, el, reach).into_iter().map(|(eq, _)| eq))
+        .collect();
+    eqs.sort_unstable();
+    eqs.dedup();
+    eqs
+}
+
 impl ReducedModel {
     /// Every prestressed mode below `cutoff_hz` that the track line (at the scenario's
     /// eccentricity) reaches, and the tables of the module docs.
     pub fn new(bridge: &PrestressedBridge, cutoff_hz: f64) -> Result<Self, Error> {
         check_cutoff(cutoff_hz)?;
         let n = bridge.model.n_equations;
-        // One Lanczos run until every mode below the cut-off has converged.
         let limit = (2.0 * std::f64::consts::PI * cutoff_hz).powi(2);
+        // A centred load on a mirror-symmetric bridge reaches its symmetric modes alone
+        // (module docs of `model::symmetry`): Lanczos looks for those only, about half.
+        let mirror = (bridge.scenario.load.eccentricity == 0.0)
+            .then(|| Mirror::of(&bridge.model))
+            .flatten()
+            .filter(|s| {
+                s.commutes_with(|x| multiply(bridge.tangent(), x), SYMMETRY_TOLERANCE)
+                    && s.commutes_with(|x| multiply(&bridge.mass, x), SYMMETRY_TOLERANCE)
+            });
+        let project = |x: &mut [f64]| {
+            if let Some(s) = &mirror {
+                s.symmetric_part(x);
+            }
+        };
+        let subspace = match mirror {
+            Some(_) => Subspace::Invariant(&project),
+            None => Subspace::Whole,
+        };
+        // One Lanczos run until every mode below the cut-off has converged.
         let pairs = eigen::lanczos(
             bridge.tangent(),
             &bridge.mass,
             Wanted::Below(limit),
             modal::SHIFT,
+            subspace,
         )?;
         let below: Vec<usize> = (0..pairs.values.len())
             .filter(|&i| pairs.values[i] < limit)
@@ -369,6 +447,32 @@ impl ReducedModel {
         Self::with_modes(bridge, cutoff_hz, omega2, shapes)
     }
 
+    /// The reduced model of the same bridge at a lower cut-off without a Lanczos run of
+    /// its own: made of the modes this one found below `cutoff_hz`, which are those a run
+    /// at that cut-off finds, it is the model [`Self::new`] builds there. A higher cut-off
+    /// is built anew.
+    pub fn restricted(&self, bridge: &PrestressedBridge, cutoff_hz: f64) -> Result<Self, Error> {
+        if cutoff_hz > self.cutoff_hz {
+            return Self::new(bridge, cutoff_hz);
+        }
+        check_cutoff(cutoff_hz)?;
+        let limit = (2.0 * std::f64::consts::PI * cutoff_hz).powi(2);
+        let (found, shapes) = &self.found;
+        let below = found.partition_point(|&w2| w2 < limit);
+        if below == 0 {
+            let first = found
+                .first()
+                .map(|w2| w2.sqrt() / (2.0 * std::f64::consts::PI));
+            return Err(no_mode_below(cutoff_hz, first).into());
+        }
+        Self::with_modes(
+            bridge,
+            cutoff_hz,
+            found[..below].to_vec(),
+            shapes.columns(0, below).into_owned(),
+        )
+    }
+
     /// The reduced model on given modes (ascending ω², M-orthonormal shapes).
     fn with_modes(
         bridge: &PrestressedBridge,
@@ -378,9 +482,8 @@ impl ReducedModel {
     ) -> Result<Self, Error> {
         let model = &bridge.model;
         let e = bridge.scenario.load.eccentricity;
-        let mut girder: Vec<usize> = model.girder_elements.clone();
+        let girder = track_girder(model);
         let x0 = |el: usize| model.nodes[model.beams[el].nodes[0]].position.x;
-        girder.sort_by(|&a, &b| x0(a).total_cmp(&x0(b)));
         let locals: Vec<DMatrix<f64>> = girder
             .iter()
             .map(|&el| {
@@ -430,52 +533,17 @@ impl ReducedModel {
             )
             .into());
         }
-        let omega2: Vec<f64> = kept.iter().map(|&j| omega2[j]).collect();
-        let shapes = shapes.select_columns(kept.iter());
+        let omega2_kept: Vec<f64> = kept.iter().map(|&j| omega2[j]).collect();
+        let found = (omega2, shapes);
+        let (omega2, shapes) = (omega2_kept, found.1.select_columns(kept.iter()));
         let locals: Vec<DMatrix<f64>> = locals
             .into_iter()
             .map(|p| p.select_columns(kept.iter()))
             .collect();
         let r = kept.len();
-        // The local dofs a track-line force reaches in `active` directions (the test
-        // functions' support), and the equations they scatter to.
-        let reach = |active: [bool; 3]| {
-            let s = BeamShape::at(0.37, 1.0);
-            let (n, _, _) = track_rows(&s, e);
-            let mut reach = [false; 12];
-            for i in (0..3).filter(|&i| active[i]) {
-                for (d, v) in n[i].iter().enumerate() {
-                    reach[d] |= *v != 0.0;
-                }
-            }
-            reach
-        };
-        let scatter_rows = |el: usize, reach: [bool; 12]| -> Vec<(usize, Row12)> {
-            let s = &model.beam_scatter[el];
-            let t = beam::transformation(&model.beams[el].rotation);
-            let tm = t.transpose() * &s.map;
-            s.equations
-                .iter()
-                .enumerate()
-                .map(|(j, &eq)| {
-                    let row = Row12::from_fn(|i, _| if reach[i] { tm[(i, j)] } else { 0.0 });
-                    (eq, row)
-                })
-                .filter(|(_, row)| row.iter().any(|v| *v != 0.0))
-                .collect()
-        };
-        let equations = |reach: [bool; 12]| -> Vec<usize> {
-            let mut eqs: Vec<usize> = girder
-                .iter()
-                .flat_map(|&el| scatter_rows(el, reach).into_iter().map(|(eq, _)| eq))
-                .collect();
-            eqs.sort_unstable();
-            eqs.dedup();
-            eqs
-        };
         // The weight's columns first (a load without a moving mass needs no others).
-        let all = equations(reach(directions));
-        let weighed = equations(reach([false, false, true]));
+        let all = track_equations(model, &girder, track_reach(e, directions));
+        let weighed = track_equations(model, &girder, track_reach(e, [false, false, true]));
         let columns: Vec<usize> = weighed
             .iter()
             .copied()
@@ -490,7 +558,7 @@ impl ReducedModel {
                 .position(|&c| c == eq)
                 .unwrap_or_else(|| unreachable!())
         };
-        let reach = reach(directions);
+        let reach = track_reach(e, directions);
         let d = columns.len();
         // Whole-element unit integrals, the tables and the running sums.
         let mut sums = RunningSums {
@@ -512,7 +580,7 @@ impl ReducedModel {
                     unit[2] += dx * n[i] * nxx[i].transpose();
                 }
             });
-            let columns_here: Vec<(usize, Row12)> = scatter_rows(el, reach)
+            let columns_here: Vec<(usize, Row12)> = scatter_rows(model, el, reach)
                 .into_iter()
                 .map(|(eq, row)| (column_of(eq), row))
                 .collect();
@@ -600,7 +668,7 @@ impl ReducedModel {
         );
         Ok(Self {
             cutoff_hz,
-            modes_below_cutoff: participation.len(),
+            found,
             omega2,
             shapes,
             eccentricity: e,
@@ -636,6 +704,12 @@ impl ReducedModel {
         let nu = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;
         let largest = nu.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         (largest > 0.0 && lambda > 0.0).then(|| 1.0 / (lambda * largest).sqrt())
+    }
+
+    /// Number of modes found below the cut-off, before those the track line cannot reach
+    /// were left out.
+    pub fn modes_below_cutoff(&self) -> usize {
+        self.found.0.len()
     }
 
     /// Number of modes kept.
