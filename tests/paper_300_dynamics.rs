@@ -246,32 +246,71 @@ fn the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds() {
     // there; see reduced::MASS_CROSSING_MULTIPLE). Past the
     // moving mass's stability limit (ϑ = 0.546 here) NSA and NSA-C report the limit and no
     // DAF, with either solver.
+    let thetas = tiedarch::analyses::sweep::grid(0.38, 2.66, 0.19);
+    let cases: Vec<(MassModel, f64, f64)> = MassModel::ALL
+        .into_iter()
+        .flat_map(|m| thetas.iter().map(move |&t| (m, t, 1.0)))
+        .collect();
+    let failures =
+        reduced_against_direct(&cases, |model, theta| model == MassModel::Sa && theta > 2.6);
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+#[ignore = "slow study: run in release with --ignored"]
+fn the_moving_mass_below_the_fig5_speeds_agrees_at_the_base_cutoff() {
+    // Where 15 c/L stays below the base level (4.76 Hz), NSA's point terms run on it
+    // (reduced::POINT_TERMS_CROSSING_MULTIPLE): the whole-span strip at ϑ = 0.30 and a
+    // quarter-span strip at ϑ = 0.20, with NSA-C (no point terms) beside it, every DAF
+    // within 0.5 %.
+    let cases = [
+        (MassModel::Nsa, 0.30, 1.0),
+        (MassModel::Nsa, 0.20, 0.25),
+        (MassModel::NsaC, 0.20, 0.25),
+    ];
+    let failures = reduced_against_direct(&cases, |_, _| false);
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The `cases` (model, ϑ, L_p/L) on paper-300 with the reduced model at its default
+/// cut-off and the direct linearised solver: the cases whose largest DAF difference is
+/// 0.5 % or more (printed for all; none checked where `excepted`). Past the moving mass's
+/// stability limit both must report the limit and no DAF.
+fn reduced_against_direct(
+    cases: &[(MassModel, f64, f64)],
+    excepted: impl Fn(MassModel, f64) -> bool,
+) -> Vec<String> {
     use rayon::prelude::*;
     let v = Variant::new("paper-300", &[]).unwrap();
-    let thetas = tiedarch::analyses::sweep::grid(0.38, 2.66, 0.19);
-    let cases: Vec<(MassModel, f64)> = MassModel::ALL
-        .into_iter()
-        .flat_map(|m| thetas.iter().map(move |&t| (m, t)))
-        .collect();
     let rows: Vec<_> = cases
         .par_iter()
-        .map(|&(model, theta)| {
+        .map(|&(model, theta, lp_ratio)| {
             let row = |method| {
                 let case = Case {
                     model,
                     speed: Speed::Theta(theta),
-                    lp_ratio: Some(1.0),
+                    lp_ratio: Some(lp_ratio),
                     linearised: true,
                     method: Some(method),
                 };
                 run_case(&v, &case, &|| false).unwrap().0
             };
-            (model, theta, row(Method::Direct), row(Method::Modal))
+            (
+                model,
+                theta,
+                lp_ratio,
+                row(Method::Direct),
+                row(Method::Modal),
+            )
         })
         .collect();
     let mut failures = Vec::new();
-    for (model, theta, direct, reduced) in &rows {
-        let label = format!("{} ϑ {theta:.2} ({:?} modes)", model.name(), reduced.modes);
+    for (model, theta, lp_ratio, direct, reduced) in &rows {
+        let label = format!(
+            "{} ϑ {theta:.2} Lp/L {lp_ratio} ({:?} modes)",
+            model.name(),
+            reduced.modes
+        );
         if direct.status == "unstable" || reduced.status == "unstable" {
             assert_eq!(direct.status, reduced.status, "{label}");
             assert!(reduced.daf.girder_u3_050.is_none(), "{label}");
@@ -291,12 +330,11 @@ fn the_reduced_model_agrees_with_the_direct_solver_at_the_fig5_speeds() {
                 |w, (n, x)| if x.abs() > w.1.abs() { (n, x) } else { w },
             );
         println!("{label}: largest {} {:+.3} %", worst.0, 100.0 * worst.1);
-        let excepted = *model == MassModel::Sa && *theta > 2.6;
-        if worst.1.abs() >= 5e-3 && !excepted {
+        if worst.1.abs() >= 5e-3 && !excepted(*model, *theta) {
             failures.push(format!("{label}: {} {:+.3} %", worst.0, 100.0 * worst.1));
         }
     }
-    assert!(failures.is_empty(), "{failures:#?}");
+    failures
 }
 
 #[test]

@@ -76,8 +76,8 @@ pub fn order(speeds: usize, models: usize) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// The curves' models, cheapest first (NSA's convective point terms need the next
-/// cut-off, the largest reduced model at a speed).
+/// The curves' models, cheapest first (NSA's convective point terms need the highest
+/// cut-off at a speed, 15 c/L).
 pub const MODELS: [MassModel; 4] = [
     MassModel::Mfm,
     MassModel::Sa,

@@ -232,8 +232,8 @@ pub fn write(plan: &Plan, r: &Results, figs: &[Figure], compute_s: f64, total_s:
     let _ = writeln!(
         w,
         "Integration: Figs. 5-9 `{}`, Figs. 10-14 `{}` (`reduced`: the prestressed modes the \
-         track line reaches below the default cut-off (6 f6 × 2^k, at least 6.5 c/L; one level up \
-         for NSA's point terms) with the static correction, tangent frozen at the prestressed \
+         track line reaches below the default cut-off (6 f6 × 2^k, at least 6.5 c/L, 10 c/L for a \
+         moving mass, 15 c/L for NSA's point terms) with the static correction, tangent frozen at the prestressed \
          state; `linearised`: the whole model by sparse LU with the same tangent; `nonlinear`: \
          Newton on the full tangent in every step; the reduced model's agreement with \
          `linearised` at the Fig. 5 speeds is the test \

@@ -425,7 +425,7 @@ pub const KEYS: &[KeySpec] = &[
         key: "run.modal_cutoff_hz",
         kind: positive(1e6),
         unit: "Hz",
-        meaning: "the reduced model keeps every prestressed mode below this frequency that the track line reaches, the rest enter through the static correction (default: the lowest 6 f6 × 2^k, f6 the sixth mode's frequency (the one that sets the time step), at least 6.5 c/L, one level up for NSA's point terms)",
+        meaning: "the reduced model keeps every prestressed mode below this frequency that the track line reaches, the rest enter through the static correction (default: the lowest 6 f6 × 2^k, f6 the sixth mode's frequency (the one that sets the time step), at least 6.5 c/L, 10 c/L for a moving mass, 15 c/L for NSA's point terms)",
         default: "rule",
     },
     // Mesh density.

@@ -96,28 +96,31 @@ pub const TRACK_PARTICIPATION: f64 = 1e-12;
 /// to this many steps at once, as dense matrix products, before recording them in order.
 pub const RECOVERY_BLOCK: usize = 32;
 
+/// [`CROSSING_MULTIPLE`] for a strip with the convective ∂λ/∂t point terms at its ends
+/// (NSA), whose jumps respond higher still. Measured on paper-300, whole-span strip,
+/// every recorded DAF against the direct linearised solver: at ϑ = 0.30 the base level
+/// (4.76 Hz, 15.2 c/L) is 0.12 % off at most, at ϑ = 0.38 (12.0 c/L) 0.75 % (the
+/// per-hanger ΔN) and 0.24 % at the next level (24 c/L).
+pub const POINT_TERMS_CROSSING_MULTIPLE: f64 = 15.0;
+
 /// The cut-off of a run on a span of `span` m: `run.modal_cutoff_hz`, or the lowest of
 /// [`DEFAULT_CUTOFF_OVER_SIXTH`] f6 × 2^k (k = 0, 1, …) that reaches
-/// [`CROSSING_MULTIPLE`] c/L ([`MASS_CROSSING_MULTIPLE`] c/L for a moving mass): a few
-/// levels, each reduced model built once per bridge.
-/// The convective ∂λ/∂t point terms at the strip's ends (NSA) start one level up: at the
-/// base level NSA's hanger force DAF on paper-300 at ϑ = 0.38 is 0.54 % off the direct
-/// solver's, 0.02 % at the next (NSA-C, without them, 0.10 % at the base level).
+/// [`CROSSING_MULTIPLE`] c/L ([`MASS_CROSSING_MULTIPLE`] c/L for a moving mass,
+/// [`POINT_TERMS_CROSSING_MULTIPLE`] c/L for a strip with the point terms): a few levels,
+/// each reduced model built once per bridge.
 pub fn cutoff_hz(settings: &TransientSettings, rule: StepRule, span: f64) -> f64 {
     settings.modal_cutoff_hz.unwrap_or_else(|| {
-        let point_terms = if settings.load.terms().convective_flux {
-            2.0
-        } else {
-            1.0
-        };
-        let base = point_terms * DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
-        let multiple = if settings.load.terms().moves_mass() {
+        let terms = settings.load.terms();
+        let point_terms = matches!(settings.load, MovingLoad::Strip(_)) && terms.convective_flux;
+        let multiple = if point_terms {
+            POINT_TERMS_CROSSING_MULTIPLE
+        } else if terms.moves_mass() {
             MASS_CROSSING_MULTIPLE
         } else {
             CROSSING_MULTIPLE
         };
         let needed = multiple * settings.load.speed() / span;
-        let mut cutoff = base;
+        let mut cutoff = DEFAULT_CUTOFF_OVER_SIXTH / rule.sixth_period;
         // A speed past any bridge's (the speed itself is checked later) stays at the base.
         while cutoff < needed && cutoff < MAX_CUTOFF_HZ / 2.0 && needed.is_finite() {
             cutoff *= 2.0;
