@@ -475,8 +475,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
                 model,
                 speed: speed.speed(),
                 lp_ratio,
-                linearised: integration.linearised(),
-                method: Some(integration.method()),
+                integration,
             };
             let layout = match &axles {
                 Some(path) => {
@@ -983,7 +982,6 @@ fn sweep_cases(
     lps: &[Option<f64>],
     integration: Integration,
 ) -> Result<(Vec<Vec<String>>, Vec<SweepCase>), InputError> {
-    let (linearised, method) = (integration.linearised(), Some(integration.method()));
     let mut combos: Vec<Vec<String>> = vec![Vec::new()];
     for set in sets {
         let (key, values) = set
@@ -1009,8 +1007,7 @@ fn sweep_cases(
                                 model,
                                 speed,
                                 lp_ratio,
-                                linearised,
-                                method,
+                                integration,
                             },
                         )
                     })

@@ -18,7 +18,7 @@ use tiedarch::model::symmetry::Mirror;
 use tiedarch::scenario::Method;
 use tiedarch::solvers::eigen;
 use tiedarch::solvers::reduced::{RECOVERY_BLOCK, ReducedModel, ReducedTransient};
-use tiedarch::solvers::transient::{Recording, StepOutcome, TransientSettings};
+use tiedarch::solvers::transient::{Integration, Recording, StepOutcome, TransientSettings};
 
 fn beam(sets: &[&str]) -> Variant {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -30,8 +30,10 @@ fn dafs(v: &Variant, model: MassModel, alpha: f64, lp_ratio: f64, method: Method
         model,
         speed: Speed::Alpha(alpha),
         lp_ratio: Some(lp_ratio),
-        linearised: true,
-        method: Some(method),
+        integration: match method {
+            Method::Modal => Integration::Reduced,
+            Method::Direct => Integration::Linearised,
+        },
     };
     let (row, _) = run_case(v, &case, &|| false).unwrap();
     assert_eq!(row.status, "ok", "{:?}", row.message);

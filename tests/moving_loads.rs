@@ -16,7 +16,9 @@ use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
 use tiedarch::scenario::Method;
 use tiedarch::solvers::linear::multiply;
-use tiedarch::solvers::transient::{Recording, StepOutcome, Transient, TransientSettings};
+use tiedarch::solvers::transient::{
+    Integration, Recording, StepOutcome, Transient, TransientSettings,
+};
 
 fn beam(sets: &[&str]) -> Variant {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -28,8 +30,7 @@ fn midspan_daf(v: &Variant, model: MassModel, alpha: f64, lp_ratio: f64) -> f64 
         model,
         speed: Speed::Alpha(alpha),
         lp_ratio: Some(lp_ratio),
-        linearised: true,
-        method: None,
+        integration: Integration::Reduced,
     };
     run_case(v, &case, &|| false)
         .unwrap()
@@ -252,15 +253,14 @@ fn long_strip_beyond_the_centripetal_buckling_speed_is_reported() {
     let limit = v.facts.stability_limit(&v.bridge, lambda).unwrap().unwrap();
     println!("c_E = {c_e:.3} m/s, the reduced model's limit {limit:.3} m/s");
     assert!((limit / c_e - 1.0).abs() < 5e-3, "{limit} against {c_e}");
-    let case = |factor: f64, method| Case {
+    let case = |factor: f64, integration| Case {
         model: MassModel::NsaC,
         speed: Speed::MetresPerSecond(factor * c_e),
         lp_ratio: None,
-        linearised: true,
-        method: Some(method),
+        integration,
     };
     let passage = |factor: f64| {
-        run_case(&v, &case(factor, Method::Modal), &|| false)
+        run_case(&v, &case(factor, Integration::Reduced), &|| false)
             .unwrap()
             .0
     };

@@ -8,15 +8,18 @@ use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::transient::TransientSettings;
+use tiedarch::solvers::transient::{Integration, TransientSettings};
 
 fn dafs(v: &Variant, model: MassModel, theta: f64, linearised: bool) -> (Dafs, f64) {
     let case = Case {
         model,
         speed: Speed::Theta(theta),
         lp_ratio: None,
-        linearised,
-        method: None,
+        integration: if linearised {
+            Integration::Reduced
+        } else {
+            Integration::Nonlinear
+        },
     };
     let (row, _) = run_case(v, &case, &|| false).unwrap();
     assert_eq!(row.status, "ok", "{:?}", row.message);
@@ -210,8 +213,7 @@ fn every_dafs_converges_in_mesh_where_the_strip_is_short_and_fast() {
                 model: MassModel::Mfm,
                 speed: Speed::Theta(theta),
                 lp_ratio: Some(lp),
-                linearised: true,
-                method: Some(Method::Direct),
+                integration: Integration::Linearised,
             };
             let (row, _) = run_case(v, &case, &|| false).unwrap();
             assert_eq!(row.status, "ok", "{:?}", row.message);
@@ -285,13 +287,12 @@ fn reduced_against_direct(
     let rows: Vec<_> = cases
         .par_iter()
         .map(|&(model, theta, lp_ratio)| {
-            let row = |method| {
+            let row = |integration| {
                 let case = Case {
                     model,
                     speed: Speed::Theta(theta),
                     lp_ratio: Some(lp_ratio),
-                    linearised: true,
-                    method: Some(method),
+                    integration,
                 };
                 run_case(&v, &case, &|| false).unwrap().0
             };
@@ -299,8 +300,8 @@ fn reduced_against_direct(
                 model,
                 theta,
                 lp_ratio,
-                row(Method::Direct),
-                row(Method::Modal),
+                row(Integration::Linearised),
+                row(Integration::Reduced),
             )
         })
         .collect();

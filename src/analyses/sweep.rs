@@ -10,7 +10,7 @@ use crate::loads::MovingLoad;
 use crate::loads::axle_train::{Axle, AxleTrain};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
-use crate::solvers::transient::{self, Method, Recording, Stepper, TransientSettings};
+use crate::solvers::transient::{self, Integration, Recording, Stepper, TransientSettings};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -86,10 +86,8 @@ pub struct Case {
     pub speed: Speed,
     /// L_p / L (None: the scenario's).
     pub lp_ratio: Option<f64>,
-    /// Freeze the tangent at the prestressed state.
-    pub linearised: bool,
-    /// Direct or modal integration (None: the scenario's `run.method`).
-    pub method: Option<Method>,
+    /// How it is integrated.
+    pub integration: Integration,
 }
 
 /// What a case runs: its transient settings, speed (m/s), ϑ (where the scenario has
@@ -120,13 +118,9 @@ impl Case {
             self.model.terms(),
             speed,
             lp_ratio,
-            self.linearised,
+            self.integration.linearised(),
         );
-        if let Some(method) = self.method {
-            settings.method = method;
-        }
-        // The reduced model is of the linearised models: it implies a frozen tangent.
-        settings.linearised = self.linearised || settings.method == Method::Modal;
+        settings.method = self.integration.method();
         let mut lp_ratio = lp_ratio;
         if let Some(axles) = axles {
             let train = AxleTrain {

@@ -12,11 +12,13 @@
 
 use super::load_choice::LoadChoice;
 use super::solver::{CurveProgress, DafPoint};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::analyses::sweep;
 use crate::analyses::sweep::{Case, CaseRun, Row, Speed, Variant};
 use crate::error::Error;
 use crate::loads::axle_train::Axle;
 use crate::loads::moving_strip::MassModel;
-use crate::solvers::transient::{Method, Recording};
+use crate::solvers::transient::{Integration, Recording};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::Arc;
 #[cfg(not(target_arch = "wasm32"))]
@@ -97,18 +99,17 @@ impl Point {
     /// Its passage at rest on the reduced model with the scenario's strip length (or the
     /// train), recording the scalar probes alone (the curves plot nothing else).
     fn start(&self, variant: &Variant, axles: Option<&[Axle]>) -> Result<CaseRun, Error> {
-        CaseRun::start(
-            variant,
-            &Case {
-                model: self.model,
-                speed: Speed::MetresPerSecond(self.speed),
-                lp_ratio: None,
-                linearised: true,
-                method: Some(Method::Modal),
-            },
-            axles,
-            Recording::Probes,
-        )
+        CaseRun::start(variant, &self.case(), axles, Recording::Probes)
+    }
+
+    /// Its case: on the reduced model.
+    fn case(&self) -> Case {
+        Case {
+            model: self.model,
+            speed: Speed::MetresPerSecond(self.speed),
+            lp_ratio: None,
+            integration: Integration::Reduced,
+        }
     }
 
     /// The case's row as a curve point (None where it was not run or diverged: the curve
@@ -212,6 +213,14 @@ impl Curves {
                 .spawn(move || {
                     let (variant, axles, cases, next) = &*shared;
                     let stop = || cancel.load(Ordering::Relaxed);
+                    // The first thread builds the highest reduced model the curves need
+                    // first, so that the others are restricted from it rather than each
+                    // run Lanczos (a failure is the cases' own to report).
+                    if i == 0 {
+                        let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
+                        let axles = axles.as_deref();
+                        let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
+                    }
                     while !stop() {
                         let Some(p) = cases.get(next.fetch_add(1, Ordering::Relaxed)) else {
                             return;

@@ -71,8 +71,7 @@ impl Job {
             model: self.model,
             speed: Speed::Theta(self.theta),
             lp_ratio: Some(self.lp_ratio),
-            linearised: self.solver.linearised(),
-            method: Some(self.solver.method()),
+            integration: self.solver,
         }
     }
 
