@@ -55,10 +55,11 @@ pub fn thetas(load: &LoadChoice, speed_scale: Option<f64>, per_alpha: f64) -> Ve
         .collect()
 }
 
-/// Where the curves start, as a fraction of the speed range: ϑ ≈ 0.4 for the strip,
-/// whose passages are short and whose reduced model is the base level, the quickest
-/// built (the fastest speeds need the highest cut-off, the slowest the most steps).
-pub const START: f64 = 0.4;
+/// Where the curves start, as a fraction of the speed range: ϑ ≈ 0.3 for the strip, the
+/// fastest speed at which every model runs on the base level, the quickest reduced model
+/// built (on paper-300; the fastest speeds need the highest cut-off, the slowest the most
+/// steps).
+pub const START: f64 = 0.28;
 
 /// The order of the cases over `speeds` speeds (ascending) and `models` models: from
 /// [`START`] of the range on, the speeds bit-reversed (halves, quarters, …, wrapping
@@ -213,14 +214,11 @@ impl Curves {
                 .spawn(move || {
                     let (variant, axles, cases, next) = &*shared;
                     let stop = || cancel.load(Ordering::Relaxed);
-                    // The first thread builds the highest reduced model the curves need
-                    // first, so that the others are restricted from it rather than each
+                    // After its first case (on the base level, the quickest built), the
+                    // first thread builds the highest reduced model the curves need, so
+                    // that the levels between are restricted from it rather than each
                     // run Lanczos (a failure is the cases' own to report).
-                    if i == 0 {
-                        let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
-                        let axles = axles.as_deref();
-                        let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
-                    }
+                    let mut first = i == 0;
                     while !stop() {
                         let Some(p) = cases.get(next.fetch_add(1, Ordering::Relaxed)) else {
                             return;
@@ -239,6 +237,11 @@ impl Curves {
                             .map_or((None, 0), |(row, _)| (p.of(&row), row.steps));
                         if stop() || sender.send(found).is_err() {
                             return;
+                        }
+                        if std::mem::take(&mut first) {
+                            let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
+                            let axles = axles.as_deref();
+                            let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
                         }
                     }
                 });
@@ -339,7 +342,7 @@ mod tests {
         seen.sort();
         seen.dedup();
         assert_eq!(seen.len(), 200);
-        assert_eq!(o[0], (20, 0));
+        assert_eq!(o[0], (14, 0));
         assert_eq!(order(1, 2), vec![(0, 0), (0, 1)]);
         // Coarse first: the first 8 speeds span the range.
         let first: Vec<usize> = o.iter().step_by(4).take(8).map(|c| c.0).collect();
