@@ -281,9 +281,16 @@ struct SnapshotArgs {
     /// Time integration: reduced, linearised or nonlinear (as for `run`).
     #[arg(long, value_enum, default_value_t = Integration::Reduced)]
     integration: Integration,
+    /// The moving load: strip (the scenario's), lm71 or hslm-a1 … hslm-a10.
+    #[arg(long, default_value = "strip")]
+    load: String,
+    /// Instead of writing a PNG, build and render the view this many times and report
+    /// the frame times of the 3D view alone.
+    #[arg(long, required_unless_present = "out")]
+    bench: Option<usize>,
     /// Output PNG.
     #[arg(long)]
-    out: std::path::PathBuf,
+    out: Option<std::path::PathBuf>,
 }
 
 #[cfg(feature = "gui")]
@@ -313,6 +320,26 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
             "a number ≥ 0",
         ));
     }
+    let load = {
+        use tiedarch::app::load_choice::LoadChoice;
+        let lower = args.load.to_ascii_lowercase();
+        let hslm = lower
+            .strip_prefix("hslm-a")
+            .and_then(|n| n.parse::<u8>().ok())
+            .filter(|i| (1..=10).contains(i));
+        match (lower.as_str(), hslm) {
+            ("strip", _) => LoadChoice::Strip,
+            ("lm71", _) => LoadChoice::Lm71,
+            (_, Some(i)) => LoadChoice::HslmA(i),
+            _ => {
+                return Err(bad(
+                    "--load",
+                    args.load.clone(),
+                    "strip, lm71 or hslm-a1 … hslm-a10",
+                ));
+            }
+        }
+    };
     let scenario = Scenario::load(&args.scenario, &[])?;
     let until = match (args.at_time, args.at_front) {
         (Some(t), _) => Until::Time(t),
@@ -323,6 +350,7 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
         scenario,
         model,
         theta: args.theta,
+        load,
         until,
         width: args.width,
         height: args.height,
@@ -330,6 +358,29 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
         integration: args.integration,
         quantity: tiedarch::render::geometry::Quantity::AxialForce,
         preset: tiedarch::render::camera::ViewPreset::Perspective,
+    };
+    if let Some(frames) = args.bench {
+        let t = match snapshot::bench(&request, frames) {
+            Ok(t) => t,
+            Err(e) => return Ok(Err(e)),
+        };
+        println!(
+            "3D view at {}×{} ({} MSAA samples), {} triangles, {} frames: build {:.2} ms mean, {:.2} ms max; render {:.2} ms mean, {:.2} ms max; together {:.2} ms mean",
+            request.width,
+            request.height,
+            t.samples,
+            t.triangles,
+            t.frames,
+            t.build_ms.0,
+            t.build_ms.1,
+            t.render_ms.0,
+            t.render_ms.1,
+            t.build_ms.0 + t.render_ms.0
+        );
+        return Ok(Ok(()));
+    }
+    let Some(out) = args.out else {
+        return Err(bad("--out", String::new(), "a PNG path (or --bench N)"));
     };
     let image = match snapshot::render(&request) {
         Ok(image) => image,
@@ -339,15 +390,15 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
     let written = image
         .write_to(&mut png, image::ImageFormat::Png)
         .map_err(|e| e.to_string())
-        .and_then(|()| write_atomically(&args.out, png.get_ref()).map_err(|e| e.to_string()));
+        .and_then(|()| write_atomically(&out, png.get_ref()).map_err(|e| e.to_string()));
     if let Err(e) = written {
         return Err(bad(
             "--out",
-            args.out.display().to_string(),
+            out.display().to_string(),
             &format!("a writable PNG path ({e})"),
         ));
     }
-    println!("wrote {}", args.out.display());
+    println!("wrote {}", out.display());
     Ok(Ok(()))
 }
 

@@ -23,13 +23,19 @@ fn every_shader_validates_with_naga() {
         .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
         checked += 1;
     }
-    assert!(checked >= 1, "no shader found in {}", dir.display());
+    assert!(checked >= 2, "no shader found in {}", dir.display());
 }
 
 #[test]
-fn the_pipeline_embeds_the_shader_file() {
-    let on_disk =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders/members.wgsl"))
-            .expect("members.wgsl");
-    assert_eq!(tiedarch::render::pipeline::MEMBERS_WGSL, on_disk);
+fn the_pipeline_embeds_the_shader_files() {
+    use tiedarch::render::pipeline::{BLIT_WGSL, MEMBERS_WGSL};
+    for (name, embedded) in [("members.wgsl", MEMBERS_WGSL), ("blit.wgsl", BLIT_WGSL)] {
+        let on_disk = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("shaders")
+                .join(name),
+        )
+        .expect(name);
+        assert_eq!(embedded, on_disk, "{name}");
+    }
 }

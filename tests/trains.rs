@@ -9,7 +9,7 @@ use tiedarch::analyses::sweep::Variant;
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::MassModel;
-use tiedarch::loads::trains::{HSLM_A, HslmA, Train};
+use tiedarch::loads::trains::{HSLM_A, HslmA, Train, VehicleKind};
 use tiedarch::scenario::Method;
 use tiedarch::solvers::transient::{Recording, TransientSettings};
 
@@ -69,6 +69,47 @@ fn hslm_a_trains_have_the_stated_lengths_and_weights() {
     assert!(HslmA::number(0).is_err() && HslmA::number(11).is_err());
 }
 
+/// The vehicles whose body spans `x` (ends shared by two bodies count for both).
+fn carriers(t: &Train, x: f64) -> Vec<VehicleKind> {
+    t.vehicles
+        .iter()
+        .filter(|v| v.front - 1e-9 <= x && x <= v.rear + 1e-9)
+        .map(|v| v.kind)
+        .collect()
+}
+
+#[test]
+fn hslm_a_vehicles_are_two_power_cars_and_n_plus_two_coaches_of_length_d_over_the_axles() {
+    for (i, &(n, d, bogie, _)) in HSLM_A.iter().enumerate() {
+        let t = Train::hslm_a(i + 1, G).unwrap();
+        let kinds: Vec<VehicleKind> = t.vehicles.iter().map(|v| v.kind).collect();
+        assert_eq!(kinds.len(), n + 4, "A{}", i + 1);
+        assert_eq!(kinds[0], VehicleKind::PowerCar);
+        assert_eq!(kinds[n + 3], VehicleKind::PowerCar);
+        assert!(kinds[1..n + 3].iter().all(|k| *k == VehicleKind::Coach));
+        // Bodies follow each other without gaps; every coach is D long (Jacobs bogies
+        // under the joints, half a bogie spacing either side of them).
+        for w in t.vehicles.windows(2) {
+            assert!((w[1].front - w[0].rear).abs() < 1e-9, "A{}", i + 1);
+        }
+        for v in &t.vehicles[1..n + 3] {
+            assert!((v.rear - v.front - d).abs() < 1e-9, "A{}", i + 1);
+        }
+        // Four axles under each power car; every axle under a body; the Jacobs bogies'
+        // axles d/2 either side of a joint between two coaches.
+        let x: Vec<f64> = t.axles.iter().map(|a| a.position).collect();
+        assert!(
+            x[..4]
+                .iter()
+                .all(|&x| carriers(&t, x) == [VehicleKind::PowerCar])
+        );
+        assert!(x.iter().all(|&x| !carriers(&t, x).is_empty()));
+        let joint = t.vehicles[1].rear;
+        assert!((x[6] - (joint - 0.5 * bogie)).abs() < 1e-9, "A{}", i + 1);
+        assert!((x[7] - (joint + 0.5 * bogie)).abs() < 1e-9, "A{}", i + 1);
+    }
+}
+
 #[test]
 fn lm71_has_its_axles_and_distributed_part() {
     let t = Train::lm71(30.0, 0.8, G).unwrap();
@@ -87,6 +128,22 @@ fn lm71_has_its_axles_and_distributed_part() {
     assert!((q - 2.0 * 30.0 * 80e3).abs() < 1e-6, "{q}");
     assert!((t.weight() - 1000e3 - q).abs() < 1e-6);
     assert!(Train::lm71(30.0, 0.0, G).is_err());
+    // Drawn as the distributed part, the locomotive group over the four axles (0.8 m
+    // beyond the outer ones) and the distributed part again, each 30 m long.
+    let kinds: Vec<VehicleKind> = t.vehicles.iter().map(|v| v.kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            VehicleKind::Distributed,
+            VehicleKind::Locomotive,
+            VehicleKind::Distributed
+        ]
+    );
+    let group = t.vehicles[1];
+    assert!((group.front - (axles[0].position - 0.8)).abs() < 1e-9);
+    assert!((group.rear - (axles[3].position + 0.8)).abs() < 1e-9);
+    assert!((t.vehicles[0].rear - t.vehicles[0].front - 30.0).abs() < 1e-9);
+    assert!(t.axles.iter().all(|a| !carriers(&t, a.position).is_empty()));
 }
 
 #[test]

@@ -303,6 +303,20 @@ fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     let train = Train::hslm_a(3, 9.81).expect("HSLM-A3");
     assert!((snap.strip_length - train.length()).abs() < 1e-9);
     assert_eq!(snap.coach_length, Some(20.0));
+    // The train on the deck: its first axle at 0.8 L, the power car and coaches riding on
+    // the deformed deck.
+    step_to(&mut h, 0.8 * 300.0 / snap.speed_mps);
+    let front = h.state().solver.latest().strip_front;
+    assert!((front - 240.0).abs() < 2.0, "front {front}");
+    assert_eq!(h.state().solver.latest().train.as_deref(), Some(&train));
+    // Seen by the camera that follows the load.
+    h.get_by_label("follow the load").click();
+    h.run_steps(3);
+    assert!(h.state().view.follow_load);
+    assert!((h.state().view.camera.target.x - 240.0).abs() < 2.0);
+    h.snapshot("hslm_a3_passage");
+    h.get_by_label("follow the load").click();
+    h.run_steps(2);
     // A whole passage of the train's axles gives a DAF point.
     let end = snap.end_time;
     step_to(&mut h, end + 1.0);

@@ -15,8 +15,8 @@ pub mod view3d;
 pub mod web;
 
 use crate::render::camera::OrbitCamera;
-use crate::render::geometry::{FieldState, MemberField, Quantity, RibbonVertex};
-use crate::render::scene::{self, Colouring, Legend, Overlay, SceneInput, Strip};
+use crate::render::geometry::{FieldState, MemberField, Quantity};
+use crate::render::scene::{self, Colouring, DeckLoad, Frame, Legend, Overlay, SceneInput};
 use crate::scenario::Scenario;
 use eframe::egui;
 use model_choice::MassModel;
@@ -137,6 +137,8 @@ pub struct ViewState {
     pub animate_mode: bool,
     /// Draw the strip's inertial force per metre as arrows, split into its parts.
     pub inertial_arrows: bool,
+    /// The camera follows the front of the load.
+    pub follow_load: bool,
 }
 
 /// The last 120 values of a timing, ms, with their mean and largest.
@@ -178,12 +180,47 @@ pub struct FrameStats {
     pub frames: u64,
 }
 
+/// The drawn state between two solver publications ("fix your timestep"): the view
+/// shows the state at `shown_t`, which runs at the playback rate from where the view was
+/// when the latest state arrived (`from_t`) to that state's time (`to_t`) and waits there.
+#[derive(Debug, Clone, Copy, Default)]
+struct Motion {
+    from_t: f64,
+    to_t: f64,
+    shown_t: f64,
+    from_front: f64,
+    to_front: f64,
+}
+
+impl Motion {
+    /// How far from the start to the latest state the view is, 0..1.
+    fn alpha(&self) -> f64 {
+        let span = self.to_t - self.from_t;
+        if span > 0.0 {
+            ((self.shown_t - self.from_t) / span).clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// The load's front as drawn, m.
+    fn front(&self) -> f64 {
+        self.from_front + (self.to_front - self.from_front) * self.alpha()
+    }
+}
+
 /// The fixed geometry of the current bridge, rebuilt when a new bridge arrives.
 struct GeometryCache {
     generation: u64,
     field: MemberField,
     serial: u64,
+    /// The latest published state.
     state: FieldState,
+    /// Where the drawn state's interpolation starts.
+    from: FieldState,
+    /// The drawn state while it is between `from` and `state`.
+    shown: FieldState,
+    motion: Motion,
     mode_key: Option<(usize, u64)>,
     mode_state: FieldState,
     /// The comparison's other models, sampled like `state`.
@@ -238,6 +275,7 @@ impl TiedArchApp {
                 mode: 0,
                 animate_mode: true,
                 inertial_arrows: true,
+                follow_load: false,
             },
             stats: FrameStats::default(),
             panel: panels::PanelState::new(&options.scenario),
@@ -288,6 +326,9 @@ impl TiedArchApp {
                 field,
                 serial: u64::MAX,
                 state: FieldState::default(),
+                from: FieldState::default(),
+                shown: FieldState::default(),
+                motion: Motion::default(),
                 mode_key: None,
                 mode_state: FieldState::default(),
                 comparison: Vec::new(),
@@ -297,11 +338,34 @@ impl TiedArchApp {
             return;
         };
         if g.serial != snap.serial && snap.displacement.len() == bridge.model.n_equations {
-            g.state = g.field.evaluate(
+            let state = g.field.evaluate(
                 &bridge.model,
                 &snap.displacement,
                 Some((&snap.beam_axial, &snap.cable_axial)),
             );
+            let m = g.motion;
+            // Playing on in the same run: glide on from what is drawn; else jump.
+            let glide = !self.deterministic
+                && snap.status == solver::RunStatus::Playing
+                && g.serial != u64::MAX
+                && snap.time >= m.shown_t
+                && snap.time - m.shown_t < 1.0;
+            if glide {
+                if m.alpha() < 1.0 {
+                    std::mem::swap(&mut g.from, &mut g.shown);
+                } else {
+                    std::mem::swap(&mut g.from, &mut g.state);
+                }
+                g.motion.from_t = m.shown_t;
+                g.motion.from_front = m.front();
+            } else {
+                g.motion.from_t = snap.time;
+                g.motion.shown_t = snap.time;
+                g.motion.from_front = snap.strip_front;
+            }
+            g.motion.to_t = snap.time;
+            g.motion.to_front = snap.strip_front;
+            g.state = state;
             g.comparison = snap
                 .comparison
                 .iter()
@@ -315,14 +379,33 @@ impl TiedArchApp {
         }
     }
 
-    /// The vertices and legend of this frame.
-    fn scene(&mut self, snap: &Snapshot, time: f64) -> (Vec<RibbonVertex>, Option<Legend>) {
+    /// Moves the drawn state on by a frame of `dt` s of wall time at the playback rate.
+    fn glide(&mut self, dt: f64) {
+        let Some(g) = self.geometry.as_mut() else {
+            return;
+        };
+        let m = &mut g.motion;
+        let step = if dt.is_finite() {
+            dt.clamp(0.0, 0.1)
+        } else {
+            0.0
+        };
+        m.shown_t = (m.shown_t + step * self.playback_rate).clamp(m.from_t, m.to_t);
+        let alpha = m.alpha();
+        if alpha < 1.0 {
+            g.shown.lerp_into(&g.from, &g.state, alpha);
+        }
+    }
+
+    /// The triangles and legend of this frame.
+    fn scene(&mut self, snap: &Snapshot, time: f64) -> (Frame, Option<Legend>) {
         let Some(bridge) = snap.bridge.as_ref() else {
-            return (Vec::new(), None);
+            return (Frame::default(), None);
         };
         let Some(g) = self.geometry.as_mut() else {
-            return (Vec::new(), None);
+            return (Frame::default(), None);
         };
+        let track = bridge.scenario.load.eccentricity;
         if self.view.tab == PlotTab::Modes
             && let Some(mode) = snap.modes.get(self.view.mode)
         {
@@ -358,7 +441,8 @@ impl TiedArchApp {
                 exaggeration: 0.05 * g.field.span * phase,
                 colouring: Colouring::Displacement,
                 ghost: self.view.ghost,
-                strip: None,
+                track,
+                load: None,
                 overlays: &[],
                 arrows: &[],
             };
@@ -369,7 +453,7 @@ impl TiedArchApp {
             q => Colouring::Quantity(q),
         };
         let arrows = if self.view.inertial_arrows {
-            inertial_arrows(bridge, snap, self.view.exaggeration)
+            inertial_arrows(bridge, snap)
         } else {
             Vec::new()
         };
@@ -385,17 +469,23 @@ impl TiedArchApp {
                 colour: model_choice::colour(*m),
             }))
             .collect();
+        let drawn = if g.motion.alpha() < 1.0 {
+            &g.shown
+        } else {
+            &g.state
+        };
+        let front = g.motion.front();
+        if self.view.follow_load {
+            self.view.camera.follow(front as f32);
+        }
         let input = SceneInput {
             field: &g.field,
-            state: (g.serial != u64::MAX).then_some(&g.state),
+            state: (g.serial != u64::MAX).then_some(drawn),
             exaggeration: self.view.exaggeration,
             colouring,
             ghost: self.view.ghost,
-            strip: Some(Strip {
-                front: snap.strip_front,
-                length: snap.strip_length,
-                eccentricity: bridge.scenario.load.eccentricity,
-            }),
+            track,
+            load: Some(deck_load(snap, front)),
             overlays: &overlays,
             arrows: &arrows,
         };
@@ -410,6 +500,7 @@ impl eframe::App for TiedArchApp {
         let snap = self.solver.latest();
         self.refresh_geometry(&snap);
         let time = ui.input(|i| i.time);
+        self.glide(f64::from(ui.input(|i| i.stable_dt)));
         egui::Panel::top("status").show(ui, |ui| panels::status_ui(ui, self, &snap));
         egui::Panel::left("controls")
             .default_size(330.0)
@@ -421,7 +512,7 @@ impl eframe::App for TiedArchApp {
             .exact_size(260.0)
             .resizable(true)
             .show(ui, |ui| plots::plots_ui(ui, self, &snap));
-        let (vertices, legend) = self.scene(&snap, time);
+        let (triangles, legend) = self.scene(&snap, time);
         let gpu = self.gpu;
         egui::CentralPanel::default().show(ui, |ui| {
             panels::view_toolbar_ui(ui, self);
@@ -437,7 +528,7 @@ impl eframe::App for TiedArchApp {
             view3d::view_ui(
                 ui,
                 &mut self.view.camera,
-                Arc::new(vertices),
+                Arc::new(triangles),
                 legend.as_ref(),
                 &view_key(
                     &snap,
@@ -452,7 +543,10 @@ impl eframe::App for TiedArchApp {
             snap.status,
             solver::RunStatus::Playing | solver::RunStatus::Building
         ) || snap.curve_progress.is_some();
-        if self.view.tab == PlotTab::Modes && self.view.animate_mode && !self.deterministic {
+        // Playing (or animating a mode): redraw at the display's rate.
+        let animating = snap.status == solver::RunStatus::Playing
+            || (self.view.tab == PlotTab::Modes && self.view.animate_mode);
+        if animating && !self.deterministic {
             ui.ctx().request_repaint();
         } else if busy && !self.deterministic {
             ui.ctx()
@@ -498,24 +592,45 @@ fn inertial_peaks(snap: &Snapshot) -> [f64; 3] {
     m
 }
 
-/// The strip's inertial force per metre as vertical arrows on the deformed deck, the three
-/// parts side by side across the deck; the largest part is drawn 6 % of the span long.
+/// The load on the deck in a snapshot, its front at X1 = `front`: its train, or the
+/// strip.
+pub fn deck_load(snap: &Snapshot, front: f64) -> DeckLoad<'_> {
+    match snap.train.as_deref() {
+        Some(train) => DeckLoad::Train { front, train },
+        None => DeckLoad::Strip {
+            front,
+            length: snap.strip_length,
+        },
+    }
+}
+
+/// The scale of the inertial-force arrows, N/m per metre drawn: the round number (1, 2 or
+/// 5 times a power of ten) that draws the largest part at most 6 % of the span long.
+fn arrow_scale(snap: &Snapshot, span: f64) -> Option<f64> {
+    let largest = inertial_peaks(snap).into_iter().fold(0.0, f64::max);
+    if !(largest > 0.0 && largest.is_finite() && span > 0.0) {
+        return None;
+    }
+    let wanted = largest / (0.06 * span);
+    let decade = 10f64.powf(wanted.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= wanted)
+}
+
+/// The strip's inertial force per metre as vertical arrows standing on the deformed deck,
+/// the three parts side by side across the track, in the scale of [`arrow_scale`].
 fn inertial_arrows(
     bridge: &crate::analyses::prestressed::PrestressedBridge,
     snap: &Snapshot,
-    exaggeration: f64,
 ) -> Vec<scene::Arrow> {
-    let model = &bridge.model;
-    let largest = inertial_peaks(snap).into_iter().fold(0.0, f64::max);
-    if largest <= 0.0 || !largest.is_finite() || snap.displacement.len() != model.n_equations {
+    let Some(scale) = arrow_scale(snap, bridge.model.span) else {
         return Vec::new();
-    }
-    let scale = 0.06 * model.span / largest;
+    };
     let e = bridge.scenario.load.eccentricity;
     let mut out = Vec::new();
     for f in snap.inertial.iter() {
-        let w = model.girder_u3_at(&snap.displacement, f.x1);
-        let z = (exaggeration * w).clamp(-model.span, model.span) + 1.0;
         for (k, v) in [f.standard, f.coriolis, f.centripetal]
             .into_iter()
             .enumerate()
@@ -523,12 +638,10 @@ fn inertial_arrows(
             if v == 0.0 || !v.is_finite() {
                 continue;
             }
-            let y = e + 2.0 * (k as f64 - 1.0);
-            let from = [f.x1 as f32, y as f32, z as f32];
-            let to = [f.x1 as f32, y as f32, (z + scale * v) as f32];
             out.push(scene::Arrow {
-                from,
-                to,
+                x1: f.x1,
+                lateral: e + 1.5 * (k as f64 - 1.0),
+                length: v / scale,
                 colour: INERTIAL_COLOURS[k],
             });
         }
@@ -540,7 +653,12 @@ fn inertial_arrows(
 /// inertial-force arrows with their largest values.
 fn view_key(snap: &Snapshot, arrows: bool) -> Vec<(String, egui::Color32)> {
     let mut key = comparison_key(snap);
-    if arrows {
+    let span = snap.bridge.as_ref().map_or(0.0, |b| b.model.span);
+    if arrows && let Some(scale) = arrow_scale(snap, span) {
+        key.push((
+            format!("arrows: 1 m drawn = {} kN/m", scale / 1e3),
+            egui::Color32::GRAY,
+        ));
         let names = ["standard −λü", "Coriolis −2λc u̇'", "centripetal −λc²u''"];
         for ((name, peak), c) in names.iter().zip(inertial_peaks(snap)).zip(INERTIAL_COLOURS) {
             if peak > 0.0 {

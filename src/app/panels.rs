@@ -189,6 +189,17 @@ pub fn view_toolbar_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
                 }
             });
         ui.checkbox(&mut app.view.ghost, "undeformed ghost");
+        let follow = ui
+            .checkbox(&mut app.view.follow_load, "follow the load")
+            .on_hover_text("the camera moves with the front of the strip or the train");
+        if follow.changed() {
+            if app.view.follow_load {
+                let front = app.solver.latest().strip_front;
+                app.view.camera.close_up(front as f32);
+            } else {
+                app.view.camera.apply(ViewPreset::Perspective);
+            }
+        }
         ui.checkbox(&mut app.view.inertial_arrows, "inertial forces")
             .on_hover_text("the strip's inertial force per metre on the deck, as arrows: standard, Coriolis and centripetal parts side by side (the terms the mass model keeps)");
     });

@@ -1,12 +1,13 @@
 //! `tiedarch snapshot`: the 3D view rendered offscreen with the same pipeline as the
 //! window, from a headless run, to a PNG.
 
+use super::load_choice::LoadChoice;
 use super::model_choice::MassModel;
 use super::solver::{self, RunSettings, Snapshot, Until};
 use crate::render::camera::{OrbitCamera, ViewPreset};
-use crate::render::geometry::{MemberField, Quantity, RibbonVertex};
-use crate::render::offscreen;
-use crate::render::scene::{self, Colouring, SceneInput, Strip};
+use crate::render::geometry::{MemberField, Quantity};
+use crate::render::offscreen::{self, Offscreen};
+use crate::render::scene::{self, Colouring, Frame, SceneInput};
 use crate::scenario::Scenario;
 use crate::solvers::transient::Integration;
 
@@ -19,6 +20,8 @@ pub struct SnapshotRequest {
     pub model: MassModel,
     /// ϑ.
     pub theta: f64,
+    /// The moving load: the scenario's strip or a train.
+    pub load: LoadChoice,
     /// Where the run stops.
     pub until: Until,
     /// Image width, px.
@@ -35,51 +38,112 @@ pub struct SnapshotRequest {
     pub preset: ViewPreset,
 }
 
-/// The vertices and camera matrix of a snapshot's 3D view.
-pub fn scene_of(
-    snap: &Snapshot,
-    request: &SnapshotRequest,
-) -> Option<(Vec<RibbonVertex>, glam::Mat4)> {
+/// The triangles and camera matrix of a snapshot's 3D view.
+pub fn scene_of(snap: &Snapshot, request: &SnapshotRequest) -> Option<(Frame, glam::Mat4)> {
     let bridge = snap.bridge.as_ref()?;
     let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
+    Some(frame_of(snap, request, &field))
+}
+
+/// The triangles and camera matrix of a snapshot's 3D view over the sampled members.
+fn frame_of(
+    snap: &Snapshot,
+    request: &SnapshotRequest,
+    field: &MemberField,
+) -> (Frame, glam::Mat4) {
+    let Some(bridge) = snap.bridge.as_ref() else {
+        return (Frame::default(), glam::Mat4::IDENTITY);
+    };
     let state = field.evaluate(
         &bridge.model,
         &snap.displacement,
         Some((&snap.beam_axial, &snap.cable_axial)),
     );
     let input = SceneInput {
-        field: &field,
+        field,
         state: Some(&state),
         exaggeration: request.exaggeration,
         colouring: Colouring::Quantity(request.quantity),
         ghost: true,
-        strip: Some(Strip {
-            front: snap.strip_front,
-            length: snap.strip_length,
-            eccentricity: bridge.scenario.load.eccentricity,
-        }),
+        track: bridge.scenario.load.eccentricity,
+        load: Some(super::deck_load(snap, snap.strip_front)),
         overlays: &[],
         arrows: &[],
     };
-    let (vertices, _legend) = scene::build(&input);
+    let (frame, _legend) = scene::build(&input);
     let mut camera = OrbitCamera::framing(field.span as f32, field.height as f32);
     camera.apply(request.preset);
     let aspect = request.width as f32 / request.height.max(1) as f32;
-    Some((vertices, camera.view_proj(aspect)))
+    (frame, camera.view_proj(aspect))
 }
 
-/// Runs the passage headless and renders the view to an RGBA image.
-pub fn render(request: &SnapshotRequest) -> Result<image::RgbaImage, String> {
+/// Runs the request's passage headless to its stop.
+fn passage(request: &SnapshotRequest) -> Result<Snapshot, String> {
     let settings = RunSettings {
         model: request.model,
         terms: request.model.terms(),
         theta: request.theta,
         integration: request.integration,
-        load: crate::app::load_choice::LoadChoice::Strip,
+        load: request.load.clone(),
     };
-    let snap = solver::run_headless(request.scenario.clone(), settings, request.until)?;
-    let (vertices, view_proj) =
+    solver::run_headless(request.scenario.clone(), settings, request.until)
+}
+
+/// Runs the passage headless and renders the view to an RGBA image.
+pub fn render(request: &SnapshotRequest) -> Result<image::RgbaImage, String> {
+    let snap = passage(request)?;
+    let (frame, view_proj) =
         scene_of(&snap, request).ok_or_else(|| "no bridge was built".to_string())?;
-    offscreen::render_rgba(&vertices, view_proj, request.width, request.height)
+    offscreen::render_rgba(&frame, view_proj, request.width, request.height)
         .map_err(|e| e.to_string())
+}
+
+/// Frame times of the 3D view alone, ms: building its triangles from the state (the
+/// members sampled once, as the window does) and rendering them on the GPU, waited for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewTimes {
+    /// Frames timed.
+    pub frames: usize,
+    /// Triangles per frame.
+    pub triangles: usize,
+    /// MSAA samples per pixel.
+    pub samples: u32,
+    /// Mean and largest time to build a frame's triangles, ms.
+    pub build_ms: (f64, f64),
+    /// Mean and largest time to render a frame and wait for it, ms.
+    pub render_ms: (f64, f64),
+}
+
+/// Runs the passage headless, then builds and renders its view `frames` times (after one
+/// untimed frame), for the renderer's benchmark (`tiedarch snapshot --bench`).
+pub fn bench(request: &SnapshotRequest, frames: usize) -> Result<ViewTimes, String> {
+    let snap = passage(request)?;
+    let bridge = snap.bridge.as_ref().ok_or("no bridge was built")?;
+    let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
+    let mut gpu = Offscreen::new().map_err(|e| e.to_string())?;
+    let (w, h) = (request.width, request.height);
+    let (frame, view_proj) = frame_of(&snap, request, &field);
+    gpu.draw(&frame, view_proj, w, h)
+        .map_err(|e| e.to_string())?;
+    let stats = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        (mean, v.iter().copied().fold(0.0, f64::max))
+    };
+    let (mut build, mut render) = (Vec::new(), Vec::new());
+    for _ in 0..frames.max(1) {
+        let t0 = web_time::Instant::now();
+        let (frame, view_proj) = frame_of(&snap, request, &field);
+        let t1 = web_time::Instant::now();
+        gpu.draw(&frame, view_proj, w, h)
+            .map_err(|e| e.to_string())?;
+        build.push((t1 - t0).as_secs_f64() * 1e3);
+        render.push(t1.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(ViewTimes {
+        frames: build.len(),
+        triangles: frame.vertices.len() / 3,
+        samples: gpu.samples(),
+        build_ms: stats(&build),
+        render_ms: stats(&render),
+    })
 }

@@ -28,6 +28,7 @@ use crate::analyses::sweep::Variant;
 use crate::error::{Error, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::{InertialForce, MassModel, Terms};
+use crate::loads::trains::Train;
 use crate::scenario::Scenario;
 use crate::solvers::transient::{Integration, State, StepOutcome, Stepper, TransientSettings};
 #[cfg(not(target_arch = "wasm32"))]
@@ -248,6 +249,8 @@ pub struct Snapshot {
     pub strip_length: f64,
     /// The train's coach length D (resonance speeds n·D/i), m, where it has one.
     pub coach_length: Option<f64>,
+    /// The train (its axles and vehicles, drawn on the deck); None for the strip.
+    pub train: Option<Arc<Train>>,
     /// Equation vector relative to the dead-load state.
     pub displacement: Arc<Vec<f64>>,
     /// Axial force of every beam element in the total state, N.
@@ -301,6 +304,7 @@ impl Snapshot {
             strip_front: 0.0,
             strip_length: 0.0,
             coach_length: None,
+            train: None,
             displacement: Arc::new(Vec::new()),
             beam_axial: Arc::new(Vec::new()),
             cable_axial: Arc::new(Vec::new()),
@@ -581,6 +585,7 @@ struct Passage {
     speed: f64,
     strip_length: f64,
     coach_length: Option<f64>,
+    train: Option<Arc<Train>>,
     history: History,
     /// The reference's samples (the run's DAFs at its end) and as a history (the plots).
     reference_samples: Vec<Sample>,
@@ -617,7 +622,8 @@ impl Passage {
         let scale = bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
         let speed = (settings.theta * scale).max(1e-3);
         let linearised = settings.integration.linearised();
-        let (mut ts, strip_length, coach_length) = match settings.load.train(&bridge)? {
+        let train = settings.load.train(&bridge)?.map(Arc::new);
+        let (mut ts, strip_length, coach_length) = match train.as_deref() {
             None => (
                 TransientSettings::strip(
                     &bridge,
@@ -630,7 +636,7 @@ impl Passage {
                 None,
             ),
             Some(train) => (
-                TransientSettings::train(&bridge, &train, settings.terms, speed, linearised),
+                TransientSettings::train(&bridge, train, settings.terms, speed, linearised),
                 train.length(),
                 train.coach_length,
             ),
@@ -661,6 +667,7 @@ impl Passage {
             speed,
             strip_length,
             coach_length,
+            train,
             stepper,
             bridge,
         })
@@ -1265,6 +1272,7 @@ impl Worker {
             s.strip_front = run.front();
             s.strip_length = run.strip_length;
             s.coach_length = run.coach_length;
+            s.train = run.train.clone();
             s.inertial = Arc::new(run.inertial_forces(&state));
             s.displacement = Arc::new(state.displacement);
             s.history = Arc::new(run.history.clone());

@@ -1,19 +1,19 @@
 //! The 3D view inside egui: input handling for the orbit camera, the egui-wgpu paint
-//! callback that draws the prepared vertices with [`MembersPipeline`], the colour legend
-//! and the banners.
+//! callback that renders the frame's triangles with [`MembersPipeline`] (into its own
+//! target with depth and MSAA, in `prepare`) and copies them into egui's pass (in
+//! `paint`), the colour legend and the banners.
 
 use crate::render::camera::OrbitCamera;
-use crate::render::geometry::RibbonVertex;
-use crate::render::pipeline::MembersPipeline;
-use crate::render::scene::{ColourMap, Legend};
+use crate::render::pipeline::{MembersPipeline, sample_count};
+use crate::render::scene::{ColourMap, Frame, Legend};
 use eframe::egui;
 use eframe::egui_wgpu;
 use std::sync::Arc;
 
 /// One frame's draw call for the paint callback.
 pub struct MembersCallback {
-    /// The vertices (shared, immutable).
-    pub vertices: Arc<Vec<RibbonVertex>>,
+    /// The triangles (shared, immutable).
+    pub frame: Arc<Frame>,
     /// World-to-clip.
     pub view_proj: glam::Mat4,
     /// Viewport size in physical pixels.
@@ -26,17 +26,12 @@ impl egui_wgpu::CallbackTrait for MembersCallback {
         device: &eframe::wgpu::Device,
         queue: &eframe::wgpu::Queue,
         _screen: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut eframe::wgpu::CommandEncoder,
+        encoder: &mut eframe::wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<eframe::wgpu::CommandBuffer> {
         if let Some(p) = resources.get_mut::<MembersPipeline>() {
-            p.prepare(
-                device,
-                queue,
-                &self.vertices,
-                self.view_proj,
-                self.viewport_px,
-            );
+            let size = self.viewport_px.map(|v| v.round().max(1.0) as u32);
+            p.render(device, queue, encoder, &self.frame, self.view_proj, size);
         }
         Vec::new()
     }
@@ -58,7 +53,8 @@ pub fn install(cc: &eframe::CreationContext<'_>) -> bool {
     let Some(rs) = cc.wgpu_render_state.as_ref() else {
         return false;
     };
-    let pipeline = MembersPipeline::new(&rs.device, rs.target_format, 1);
+    let samples = sample_count(&rs.adapter, rs.target_format);
+    let pipeline = MembersPipeline::new(&rs.device, rs.target_format, samples);
     rs.renderer.write().callback_resources.insert(pipeline);
     true
 }
@@ -68,7 +64,7 @@ pub fn install(cc: &eframe::CreationContext<'_>) -> bool {
 pub fn view_ui(
     ui: &mut egui::Ui,
     camera: &mut OrbitCamera,
-    vertices: Arc<Vec<RibbonVertex>>,
+    frame: Arc<Frame>,
     legend: Option<&Legend>,
     key: &[(String, egui::Color32)],
     gpu: bool,
@@ -96,7 +92,7 @@ pub fn view_ui(
     if gpu {
         let ppp = ui.ctx().pixels_per_point();
         let callback = MembersCallback {
-            vertices,
+            frame,
             view_proj: camera.view_proj(rect.width() / rect.height().max(1.0)),
             viewport_px: [rect.width() * ppp, rect.height() * ppp],
         };

@@ -44,6 +44,36 @@ pub struct Train {
     pub coach_length: Option<f64>,
     /// Bogie axle spacing d, m, where it has one.
     pub bogie_spacing: Option<f64>,
+    /// The bodies the axles carry (power cars, coaches; LM71's locomotive group and its
+    /// distributed part), for drawing; empty for a user's train of bare axles.
+    #[serde(skip)]
+    pub vehicles: Vec<Vehicle>,
+}
+
+/// What a vehicle of a train is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleKind {
+    /// An HSLM-A power car (four axles, 3 m + 11 m + 3 m).
+    PowerCar,
+    /// An HSLM-A coach: an end coach or an intermediate coach of length D between the
+    /// centres of its Jacobs bogies.
+    Coach,
+    /// LM71's group of four 250 kN axles.
+    Locomotive,
+    /// LM71's distributed 80 kN/m (lumped into point loads for the solver).
+    Distributed,
+}
+
+/// One body of a train, from `front` to `rear` behind the train's front (its first axle
+/// at 0), m; a body may overhang the first axle (negative `front`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vehicle {
+    /// What it is.
+    pub kind: VehicleKind,
+    /// Its front end behind the train's front, m.
+    pub front: f64,
+    /// Its rear end behind the train's front, m.
+    pub rear: f64,
 }
 
 /// One row of EN 1991-2 Table E.1: the HSLM-A universal dynamic trains.
@@ -113,6 +143,34 @@ impl HslmA {
         out
     }
 
+    /// The bodies over [`Self::positions`]: a power car from half the 3.525 m gap ahead of
+    /// its first axle to half of it behind its last, an end coach from there to the centre
+    /// of the first Jacobs bogie (length D), N intermediate coaches of length D between the
+    /// Jacobs bogies' centres, and the mirror image at the rear.
+    pub fn vehicles(&self) -> Vec<Vehicle> {
+        let (n, dd, d) = (self.coaches, self.coach_length, self.bogie_spacing);
+        let half_gap = POWER_TO_END_COACH / 2.0;
+        let power_rear = POWER_CAR[3] + half_gap;
+        let jacobs = POWER_CAR[3] + POWER_TO_END_COACH + d + dd - 1.5 * d - half_gap;
+        let length = 2.0 * jacobs + n as f64 * dd + d;
+        let body = |kind, front, rear| Vehicle { kind, front, rear };
+        let mut out = vec![body(VehicleKind::PowerCar, -half_gap, power_rear)];
+        let centres: Vec<f64> = (0..=n).map(|k| jacobs + k as f64 * dd + 0.5 * d).collect();
+        out.push(body(VehicleKind::Coach, power_rear, centres[0]));
+        out.extend(
+            centres
+                .windows(2)
+                .map(|w| body(VehicleKind::Coach, w[0], w[1])),
+        );
+        out.push(body(VehicleKind::Coach, centres[n], length - power_rear));
+        out.push(body(
+            VehicleKind::PowerCar,
+            length - power_rear,
+            length + half_gap,
+        ));
+        out
+    }
+
     /// The train's axles, masses P/g.
     pub fn train(&self, name: &str, gravity: f64) -> Train {
         Train {
@@ -128,6 +186,7 @@ impl HslmA {
                 .collect(),
             coach_length: Some(self.coach_length),
             bogie_spacing: Some(self.bogie_spacing),
+            vehicles: self.vehicles(),
         }
     }
 }
@@ -180,6 +239,16 @@ impl Train {
             positions.push((tail + k as f64 * spacing + 0.5 * spacing, q * spacing));
         }
         let start = positions.first().map_or(0.0, |p| p.0);
+        let body = |kind, front: f64, rear: f64| Vehicle {
+            kind,
+            front: front - start,
+            rear: rear - start,
+        };
+        let vehicles = vec![
+            body(VehicleKind::Distributed, 0.0, lead),
+            body(VehicleKind::Locomotive, lead, tail),
+            body(VehicleKind::Distributed, tail, tail + lead),
+        ];
         Ok(Self {
             name: "LM71".into(),
             axles: positions
@@ -192,6 +261,7 @@ impl Train {
                 .collect(),
             coach_length: None,
             bogie_spacing: None,
+            vehicles,
         })
     }
 
@@ -208,6 +278,7 @@ impl Train {
             axles: AxleTrain::parse_layout(source, text)?,
             coach_length: None,
             bogie_spacing: None,
+            vehicles: Vec::new(),
         })
     }
 

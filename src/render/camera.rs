@@ -68,7 +68,7 @@ impl OrbitCamera {
 
     /// Moves to a preset view of the whole bridge.
     pub fn apply(&mut self, preset: ViewPreset) {
-        self.target = Vec3::new(0.5 * self.span, 0.0, 0.35 * self.height);
+        self.target = Vec3::new(0.5 * self.span, 0.0, 0.3 * self.height);
         let fit = 0.5 * self.span / (0.5 * self.fov_y).tan();
         match preset {
             ViewPreset::Elevation => {
@@ -87,9 +87,29 @@ impl OrbitCamera {
             ViewPreset::Perspective => {
                 self.yaw = -65f32.to_radians();
                 self.pitch = 22f32.to_radians();
-                self.distance = 0.95 * fit;
+                self.distance = 0.68 * fit;
                 self.orthographic = false;
             }
+        }
+    }
+
+    /// A close perspective view of the deck at X1 = `x1` from the side and a little above
+    /// (the camera that follows the load).
+    pub fn close_up(&mut self, x1: f32) {
+        let fit = 0.5 * self.span / (0.5 * self.fov_y).tan();
+        self.yaw = -70f32.to_radians();
+        self.pitch = 16f32.to_radians();
+        self.distance = 0.3 * fit;
+        self.orthographic = false;
+        self.follow(x1);
+    }
+
+    /// Moves the target along the deck to X1 = `x1` (kept on the span), the view's
+    /// direction and distance unchanged.
+    pub fn follow(&mut self, x1: f32) {
+        if x1.is_finite() {
+            self.target.x = x1.clamp(0.0, self.span);
+            self.target.z = 0.1 * self.height;
         }
     }
 

@@ -15,20 +15,6 @@ use nalgebra::Vector3;
 /// Sub-segments drawn inside every beam element.
 pub const SAMPLES_PER_BEAM: usize = 4;
 
-/// One vertex of a ribbon segment (see `shaders/members.wgsl`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct RibbonVertex {
-    /// Segment start, m.
-    pub a: [f32; 3],
-    /// Segment end, m.
-    pub b: [f32; 3],
-    /// Colour, sRGB-encoded RGBA in 0..1.
-    pub color: [f32; 4],
-    /// (0 at a / 1 at b, side −1/+1, width in pixels).
-    pub extra: [f32; 3],
-}
-
 /// Which kind of member a segment belongs to (for widths and colour rules).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SegmentKind {
@@ -49,16 +35,6 @@ impl SegmentKind {
             Member::Rib(_) => Self::Rib,
             Member::Strut => Self::Strut,
             Member::Hanger(_) => Self::Hanger,
-        }
-    }
-
-    /// Ribbon width in pixels.
-    pub fn width(self) -> f32 {
-        match self {
-            Self::Girder => 4.0,
-            Self::Rib => 3.5,
-            Self::Strut => 1.5,
-            Self::Hanger => 1.5,
         }
     }
 }
@@ -133,6 +109,34 @@ pub struct FieldState {
     pub axial: Vec<f64>,
     /// Bending moment M2 at every sample (beams; total state), N m.
     pub moment: Vec<f64>,
+    /// Rotation vector of every sample relative to the dead state (beams: the twist φ
+    /// and the slopes of their shape functions, global axes; cables: zero), rad.
+    pub rotation: Vec<[f64; 3]>,
+}
+
+impl FieldState {
+    /// The state a fraction `t` (0..1) of the way from `a` to `b`, written into `self`
+    /// (the drawn state between two solver steps).
+    pub fn lerp_into(&mut self, a: &Self, b: &Self, t: f64) {
+        let mix = |x: f64, y: f64| x + (y - x) * t;
+        let mix3 = |x: &[f64; 3], y: &[f64; 3]| [0, 1, 2].map(|c| mix(x[c], y[c]));
+        self.displacement.clear();
+        self.displacement.extend(
+            a.displacement
+                .iter()
+                .zip(&b.displacement)
+                .map(|(x, y)| mix3(x, y)),
+        );
+        self.rotation.clear();
+        self.rotation
+            .extend(a.rotation.iter().zip(&b.rotation).map(|(x, y)| mix3(x, y)));
+        self.axial.clear();
+        self.axial
+            .extend(a.axial.iter().zip(&b.axial).map(|(x, y)| mix(*x, *y)));
+        self.moment.clear();
+        self.moment
+            .extend(a.moment.iter().zip(&b.moment).map(|(x, y)| mix(*x, *y)));
+    }
 }
 
 /// The sampled members of a model.
@@ -149,6 +153,11 @@ pub struct MemberField {
     pub span: f64,
     /// Highest X3 of the model, m.
     pub height: f64,
+    /// Deck width B: the distance between the arch planes (a twentieth of the span for a
+    /// model without ribs), m.
+    pub width: f64,
+    /// The girder's samples by ascending X1, one per station.
+    girder_line: Vec<usize>,
 }
 
 impl MemberField {
@@ -200,6 +209,24 @@ impl MemberField {
             .map(|e| model.beam_local_displacements(e, q_dead))
             .collect();
         let height = model.nodes.iter().map(|n| n.position.z).fold(0.0, f64::max);
+        let half = model
+            .rib_nodes
+            .iter()
+            .flatten()
+            .map(|&n| model.nodes[n].position.y.abs())
+            .fold(0.0, f64::max);
+        let width = if half > 0.0 {
+            2.0 * half
+        } else {
+            model.span / 20.0
+        };
+        let mut girder_line: Vec<usize> = segments
+            .iter()
+            .filter(|s| s.kind == SegmentKind::Girder)
+            .flat_map(|s| [s.from, s.to])
+            .collect();
+        girder_line.sort_by(|&a, &b| samples[a].base.x.total_cmp(&samples[b].base.x));
+        girder_line.dedup_by(|a, b| (samples[*a].base.x - samples[*b].base.x).abs() < 1e-9);
         Self {
             samples,
             segments,
@@ -207,6 +234,8 @@ impl MemberField {
             hanger_of,
             span: model.span,
             height,
+            width,
+            girder_line,
         }
     }
 
@@ -231,6 +260,38 @@ impl MemberField {
         self.hanger_of[sample]
     }
 
+    /// X1 of the girder's samples, ascending, m.
+    pub fn girder_stations(&self) -> impl Iterator<Item = f64> + '_ {
+        self.girder_line.iter().map(|&i| self.samples[i].base.x)
+    }
+
+    /// The girder's displacement and rotation at X1 = `x1` in `state`, linear between its
+    /// samples; zero off the span (the track on the abutments), m and rad.
+    pub fn girder_at(&self, state: &FieldState, x1: f64) -> ([f64; 3], [f64; 3]) {
+        let line = &self.girder_line;
+        let x = |k: usize| self.samples[line[k]].base.x;
+        if line.len() < 2 || !(x(0)..=x(line.len() - 1)).contains(&x1) {
+            return ([0.0; 3], [0.0; 3]);
+        }
+        let k = line
+            .partition_point(|&i| self.samples[i].base.x <= x1)
+            .clamp(1, line.len() - 1);
+        let (x0, x1s) = (x(k - 1), x(k));
+        let t = if x1s > x0 {
+            (x1 - x0) / (x1s - x0)
+        } else {
+            0.0
+        };
+        let lerp = |v: &[[f64; 3]]| {
+            let (a, b) = (
+                v.get(line[k - 1]).copied().unwrap_or([0.0; 3]),
+                v.get(line[k]).copied().unwrap_or([0.0; 3]),
+            );
+            [0, 1, 2].map(|c| a[c] + (b[c] - a[c]) * t)
+        };
+        (lerp(&state.displacement), lerp(&state.rotation))
+    }
+
     /// Sample displacements for the equation vector `q` (relative to the dead state) and,
     /// where `forces` is given (axial force of every beam and cable element in the total
     /// state), the member values.
@@ -245,6 +306,7 @@ impl MemberField {
             displacement: Vec::with_capacity(n),
             axial: Vec::with_capacity(n),
             moment: Vec::with_capacity(n),
+            rotation: Vec::with_capacity(n),
         };
         let mut local_cache: Option<(usize, beam::Vec12)> = None;
         let mut cable_cache: Option<(usize, crate::elements::cable::Vec6)> = None;
@@ -268,6 +330,14 @@ impl MemberField {
                     // Rows of `rotation` are the local axes in global coordinates.
                     let d = el.rotation.transpose() * d_local;
                     out.displacement.push([d.x, d.y, d.z]);
+                    // Local rotations: twist φ, −dw/dx about local y, dv/dx about local z.
+                    let r_local = Vector3::new(
+                        shape.phi.dot(&local),
+                        -shape.w_x.dot(&local),
+                        shape.v_x.dot(&local),
+                    );
+                    let r = el.rotation.transpose() * r_local;
+                    out.rotation.push([r.x, r.y, r.z]);
                     let total = local + self.dead_local[*element];
                     out.moment
                         .push(el.section.e * el.section.i_y * shape.w_xx.dot(&total));
@@ -285,6 +355,7 @@ impl MemberField {
                     };
                     let k = 3 * end;
                     out.displacement.push([u[k], u[k + 1], u[k + 2]]);
+                    out.rotation.push([0.0; 3]);
                     out.moment.push(0.0);
                     out.axial
                         .push(forces.map_or(0.0, |(_, cables)| cables[*element]));
@@ -336,36 +407,6 @@ pub fn sequential(t: f64) -> [f32; 3] {
     ]
 }
 
-/// Appends the six vertices of one ribbon segment; segments with a non-finite end are
-/// skipped, so no NaN ever reaches the GPU.
-pub fn push_segment(
-    out: &mut Vec<RibbonVertex>,
-    a: [f32; 3],
-    b: [f32; 3],
-    color_a: [f32; 4],
-    color_b: [f32; 4],
-    width: f32,
-) {
-    if !a.iter().chain(&b).all(|v| v.is_finite()) {
-        return;
-    }
-    for (t, side) in [
-        (0.0, -1.0),
-        (1.0, -1.0),
-        (1.0, 1.0),
-        (0.0, -1.0),
-        (1.0, 1.0),
-        (0.0, 1.0),
-    ] {
-        out.push(RibbonVertex {
-            a,
-            b,
-            color: if t == 0.0 { color_a } else { color_b },
-            extra: [t, side, width],
-        });
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -397,13 +438,34 @@ mod tests {
     }
 
     #[test]
-    fn non_finite_segments_are_dropped() {
-        let mut out = Vec::new();
-        let c = [1.0; 4];
-        push_segment(&mut out, [0.0; 3], [f32::NAN, 0.0, 0.0], c, c, 1.0);
-        assert!(out.is_empty());
-        push_segment(&mut out, [0.0; 3], [1.0, 0.0, 0.0], c, c, 1.0);
-        assert_eq!(out.len(), 6);
+    fn the_deck_edges_follow_the_girder_twist_as_the_hanger_anchors_do() {
+        // Rigid arms (paper eq. 7): an anchor at offset r from the spine moves by u + θ × r.
+        let scenario = Scenario::load("paper-300", &[]).expect("paper-300");
+        let bridge = PrestressedBridge::new(&scenario).expect("bridge");
+        let model = &bridge.model;
+        let modes = modal::modes(&bridge, 6).expect("modes");
+        let field = MemberField::new(model, &bridge.dead.solution.q);
+        for mode in &modes {
+            let state = field.evaluate(model, &mode.shape, None);
+            for h in &model.hangers {
+                let (u, r) = field.girder_at(&state, h.x1);
+                let arm = Vector3::new(0.0, model.nodes[h.anchor].position.y, 0.0);
+                let edge = Vector3::from(u) + Vector3::from(r).cross(&arm);
+                let anchor = model.node_displacement(&mode.shape, h.anchor);
+                let anchor = Vector3::new(anchor[0], anchor[1], anchor[2]);
+                let scale = anchor.norm().max(1e-12);
+                assert!(
+                    (edge - anchor).norm() <= 1e-6 * scale.max(1.0),
+                    "{edge:?} {anchor:?}"
+                );
+            }
+        }
+        assert!((field.width - 20.0).abs() < 1e-9, "{}", field.width);
+    }
+
+    #[test]
+    fn colour_maps_treat_non_finite_values_as_zero() {
         assert_eq!(diverging(f64::NAN), diverging(0.0));
+        assert_eq!(sequential(f64::NAN), sequential(0.0));
     }
 }

@@ -4,6 +4,7 @@
 
 pub mod camera;
 pub mod geometry;
+pub mod mesh;
 pub mod offscreen;
 pub mod pipeline;
 pub mod scene;

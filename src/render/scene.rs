@@ -1,10 +1,20 @@
-//! A scene: the vertex list of one frame of the 3D view (ghost, deformed members coloured
-//! by a quantity, comparison girders, the moving strip), and the legend that reads it.
+//! A scene: the triangles of one frame of the 3D view and the legend that reads them.
+//! The members have their bodies: the girder as a deck of its width B with the track on
+//! it, the arch ribs and the struts as boxes, the hangers as thin cylinders, all deformed
+//! with their shape functions and coloured by a quantity; the undeformed bridge as a faint
+//! ghost behind; the supports and the arch knuckles; the load as what it is (the strip
+//! as a loaded band on the deck, a train as its vehicles and wheelsets riding on the
+//! deformed deck); the comparison's girders and the inertial-force arrows.
+//!
+//! Sizes the model does not fix are drawn in proportion to the span L (at paper-300's
+//! 300 m: deck 3 m deep, ribs 2.5 m × 2.7 m, struts 1.2 m, hangers 0.75 m thick, so that
+//! they stay visible in the whole-bridge view); vehicles and the track have their real
+//! sizes.
 
-use super::geometry::{
-    FieldState, MemberField, Quantity, RibbonVertex, SegmentKind, diverging, push_segment,
-    sequential,
-};
+use super::geometry::{FieldState, MemberField, Quantity, SegmentKind, diverging, sequential};
+use super::mesh::{End, MeshVertex, Section, prism};
+use crate::loads::trains::{Train, VehicleKind};
+use glam::Vec3;
 
 /// How the deformed members are coloured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,15 +65,23 @@ impl Legend {
     }
 }
 
-/// The moving strip on the deck.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Strip {
-    /// X1 of the front, m.
-    pub front: f64,
-    /// Length L_p, m.
-    pub length: f64,
-    /// Eccentricity e (X2), m.
-    pub eccentricity: f64,
+/// The load on the deck.
+#[derive(Debug, Clone, Copy)]
+pub enum DeckLoad<'a> {
+    /// The uniform strip: its front X1 and length L_p, m.
+    Strip {
+        /// X1 of the front, m.
+        front: f64,
+        /// Length L_p, m.
+        length: f64,
+    },
+    /// A train: its front (first axle) at X1 = `front`, m.
+    Train {
+        /// X1 of the first axle, m.
+        front: f64,
+        /// The axles and vehicles.
+        train: &'a Train,
+    },
 }
 
 /// One comparison girder: a state drawn in a single colour.
@@ -75,13 +93,16 @@ pub struct Overlay<'a> {
     pub colour: [f32; 3],
 }
 
-/// An arrow in the scene (a force drawn at a point).
+/// A vertical force per metre drawn as an arrow standing on the deformed deck (pointing
+/// down onto it for a downward force).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arrow {
-    /// Tail, m.
-    pub from: [f32; 3],
-    /// Head, m.
-    pub to: [f32; 3],
+    /// Station X1, m.
+    pub x1: f64,
+    /// Across the deck X2, m.
+    pub lateral: f64,
+    /// Drawn length, m (positive up).
+    pub length: f64,
     /// sRGB colour.
     pub colour: [f32; 3],
 }
@@ -99,29 +120,433 @@ pub struct SceneInput<'a> {
     pub colouring: Colouring<'a>,
     /// Draw the undeformed shape as a faint ghost.
     pub ghost: bool,
-    /// The strip, if on the bridge.
-    pub strip: Option<Strip>,
+    /// X2 of the track (the load's eccentricity e), m.
+    pub track: f64,
+    /// The load, if any.
+    pub load: Option<DeckLoad<'a>>,
     /// Comparison girders.
     pub overlays: &'a [Overlay<'a>],
-    /// Arrows drawn last (the strip's inertial forces).
+    /// Arrows (the strip's inertial forces).
     pub arrows: &'a [Arrow],
 }
 
-const GHOST: [f32; 4] = [0.62, 0.66, 0.72, 0.35];
+/// The triangles of a frame: the ghost's first (drawn without writing depth, so the
+/// bridge in front of it hides it), then the rest.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Frame {
+    /// Every vertex, three per triangle.
+    pub vertices: Vec<MeshVertex>,
+    /// How many of the first vertices are the ghost's.
+    pub ghost: usize,
+}
+
+const GHOST: [f32; 4] = [0.62, 0.66, 0.72, 0.22];
+const UNDEFORMED: [f32; 4] = [0.62, 0.66, 0.72, 1.0];
 const STRIP: [f32; 4] = [0.95, 0.55, 0.05, 1.0];
+const TRACK: [f32; 4] = [0.36, 0.33, 0.30, 1.0];
+const CONCRETE: [f32; 4] = [0.58, 0.57, 0.54, 1.0];
+const KNUCKLE: [f32; 4] = [0.36, 0.40, 0.46, 1.0];
+const WHEEL: [f32; 4] = [0.16, 0.16, 0.18, 1.0];
+
+/// Width of the track (ballast and sleepers), m.
+pub const TRACK_WIDTH: f64 = 4.5;
+/// Height of the track above the deck's top, m.
+pub const TRACK_HEIGHT: f64 = 0.5;
+/// Length of the approach track drawn beyond each abutment, as a fraction of L.
+const APPROACH: f64 = 0.15;
+
+/// Member body sizes in proportion to the span (module documentation).
+struct Bodies {
+    deck_depth: f32,
+    rib: Section,
+    strut: Section,
+    hanger: Section,
+}
+
+impl Bodies {
+    fn of(field: &MemberField) -> Self {
+        let l = field.span as f32;
+        Self {
+            deck_depth: l / 100.0,
+            rib: Section::Box {
+                width: l / 120.0,
+                height: l / 110.0,
+            },
+            strut: Section::Box {
+                width: l / 250.0,
+                height: l / 250.0,
+            },
+            hanger: Section::Round {
+                radius: l / 800.0,
+                sides: 6,
+            },
+        }
+    }
+}
 
 fn finite_or_zero(v: f64) -> f64 {
     if v.is_finite() { v } else { 0.0 }
 }
 
-fn deformed(field: &MemberField, state: &FieldState, i: usize, scale: f64) -> [f32; 3] {
-    let b = field.base(i);
-    let d = state.displacement.get(i).copied().unwrap_or([0.0; 3]);
-    [
-        (b[0] + scale * finite_or_zero(d[0])) as f32,
-        (b[1] + scale * finite_or_zero(d[1])) as f32,
-        (b[2] + scale * finite_or_zero(d[2])) as f32,
-    ]
+fn vec3(p: [f64; 3]) -> Vec3 {
+    Vec3::new(
+        finite_or_zero(p[0]) as f32,
+        finite_or_zero(p[1]) as f32,
+        finite_or_zero(p[2]) as f32,
+    )
+}
+
+/// A deformed state with its exaggeration (None: the undeformed bridge).
+#[derive(Clone, Copy)]
+struct Deformed<'a> {
+    field: &'a MemberField,
+    state: Option<&'a FieldState>,
+    scale: f64,
+}
+
+impl Deformed<'_> {
+    fn sample(&self, i: usize) -> Vec3 {
+        let base = vec3(self.field.base(i));
+        match self.state {
+            Some(s) => {
+                let d = s.displacement.get(i).copied().unwrap_or([0.0; 3]);
+                base + self.scale as f32 * vec3(d)
+            }
+            None => base,
+        }
+    }
+
+    fn rotation(&self, i: usize) -> Vec3 {
+        self.state.map_or(Vec3::ZERO, |s| {
+            self.scale as f32 * vec3(s.rotation.get(i).copied().unwrap_or([0.0; 3]))
+        })
+    }
+
+    /// The deck's top at station `x1`, `lateral` across it and `lift` above it, with the
+    /// deck's lateral direction there (the section turns with the girder's twist, as the
+    /// hangers' rigid arms do).
+    fn deck(&self, x1: f64, lateral: f64, lift: f64) -> (Vec3, Vec3) {
+        let (d, r) = match self.state {
+            Some(s) => {
+                let (d, r) = self.field.girder_at(s, x1);
+                (self.scale as f32 * vec3(d), self.scale as f32 * vec3(r))
+            }
+            None => (Vec3::ZERO, Vec3::ZERO),
+        };
+        let across = (Vec3::Y + r.cross(Vec3::Y)).normalize_or(Vec3::Y);
+        let up = Vec3::Z + r.cross(Vec3::Z);
+        let p = Vec3::new(x1 as f32, 0.0, 0.0) + d + across * lateral as f32 + up * lift as f32;
+        (p, across)
+    }
+}
+
+/// An end whose section has u `across` and v square to it and to `along`.
+fn end_across(centre: Vec3, along: Vec3, across: Vec3, colour: [f32; 4]) -> End {
+    let t = along.normalize_or(Vec3::X);
+    End {
+        centre,
+        u: across,
+        v: t.cross(across).normalize_or(Vec3::Z),
+        colour,
+    }
+}
+
+/// Every member as its body; `colour` gives each sample's colour.
+fn members(
+    out: &mut Vec<MeshVertex>,
+    bodies: &Bodies,
+    shape: Deformed<'_>,
+    colour: impl Fn(usize) -> [f32; 4],
+) {
+    let field = shape.field;
+    for s in &field.segments {
+        let (a, b) = (shape.sample(s.from), shape.sample(s.to));
+        let along = b - a;
+        let (ca, cb) = (colour(s.from), colour(s.to));
+        let (section, ea, eb) = match s.kind {
+            SegmentKind::Girder => {
+                // The deck: B wide, its top on the girder's axis.
+                let across = |i: usize| {
+                    let r = shape.rotation(i);
+                    (Vec3::Y + r.cross(Vec3::Y)).normalize_or(Vec3::Y)
+                };
+                let ea = end_across(a, along, across(s.from), ca);
+                let eb = end_across(b, along, across(s.to), cb);
+                let down = |e: End| End {
+                    centre: e.centre - e.v * (0.5 * bodies.deck_depth),
+                    ..e
+                };
+                let section = Section::Box {
+                    width: field.width as f32,
+                    height: bodies.deck_depth,
+                };
+                (section, down(ea), down(eb))
+            }
+            SegmentKind::Rib | SegmentKind::Strut | SegmentKind::Hanger => {
+                let section = match s.kind {
+                    SegmentKind::Rib => bodies.rib,
+                    SegmentKind::Strut => bodies.strut,
+                    _ => bodies.hanger,
+                };
+                (
+                    section,
+                    End::across(a, along, ca),
+                    End::across(b, along, cb),
+                )
+            }
+        };
+        prism(out, section, &ea, &eb, false);
+    }
+}
+
+/// A band `width` wide and `height` tall on the deck along X1 from `from` to `to`,
+/// following the deformed deck through every girder station between.
+#[allow(clippy::too_many_arguments)]
+fn band(
+    out: &mut Vec<MeshVertex>,
+    shape: Deformed<'_>,
+    from: f64,
+    to: f64,
+    lateral: f64,
+    lift: f64,
+    section: Section,
+    colour: [f32; 4],
+) {
+    if to <= from {
+        return;
+    }
+    let inner = shape
+        .field
+        .girder_stations()
+        .filter(|&x| x > from && x < to);
+    let xs: Vec<f64> = std::iter::once(from)
+        .chain(inner)
+        .chain(std::iter::once(to))
+        .collect();
+    for (k, w) in xs.windows(2).enumerate() {
+        let (pa, across_a) = shape.deck(w[0], lateral, lift);
+        let (pb, across_b) = shape.deck(w[1], lateral, lift);
+        let ea = end_across(pa, pb - pa, across_a, colour);
+        let eb = end_across(pb, pb - pa, across_b, colour);
+        let caps = k == 0 || k + 2 == xs.len();
+        prism(out, section, &ea, &eb, caps);
+    }
+}
+
+/// The supports (abutment blocks under the girder's ends), the arch knuckles (the ribs'
+/// feet on the girder's ends) and the track on the approaches, undeformed.
+fn fixtures(out: &mut Vec<MeshVertex>, bodies: &Bodies, field: &MemberField, track: f64) {
+    let (l, b) = (field.span as f32, field.width as f32);
+    let depth = bodies.deck_depth;
+    let block = |out: &mut Vec<MeshVertex>, bottom: Vec3, top: Vec3, section, colour| {
+        let a = End::across(bottom, top - bottom, colour);
+        let e = End::across(top, top - bottom, colour);
+        prism(out, section, &a, &e, true);
+    };
+    for x in [0.0, l] {
+        let abutment = Section::Box {
+            width: 0.02 * l,
+            height: 1.1 * b,
+        };
+        block(
+            out,
+            Vec3::new(x, 0.0, -depth - 0.03 * l),
+            Vec3::new(x, 0.0, -depth),
+            abutment,
+            CONCRETE,
+        );
+        if field.height > 0.0 {
+            for y in [-0.5 * b, 0.5 * b] {
+                let knuckle = Section::Box {
+                    width: 0.025 * l,
+                    height: 0.012 * l,
+                };
+                block(
+                    out,
+                    Vec3::new(x, y, -depth),
+                    Vec3::new(x, y, 0.012 * l),
+                    knuckle,
+                    KNUCKLE,
+                );
+            }
+        }
+    }
+    let span = field.span;
+    let still = Deformed {
+        field,
+        state: None,
+        scale: 0.0,
+    };
+    let approach = APPROACH * span;
+    let embankment = Section::Box {
+        width: 2.0 * TRACK_WIDTH as f32,
+        height: depth,
+    };
+    for (from, to) in [(-approach, 0.0), (span, span + approach)] {
+        band(
+            out,
+            still,
+            from,
+            to,
+            track,
+            -0.5 * f64::from(depth),
+            embankment,
+            CONCRETE,
+        );
+    }
+}
+
+/// The track on the deck and its approaches.
+fn track_band(out: &mut Vec<MeshVertex>, shape: Deformed<'_>, track: f64) {
+    let span = shape.field.span;
+    let section = Section::Box {
+        width: TRACK_WIDTH as f32,
+        height: TRACK_HEIGHT as f32,
+    };
+    let a = APPROACH * span;
+    for (from, to) in [(-a, 0.0), (0.0, span), (span, span + a)] {
+        band(
+            out,
+            shape,
+            from,
+            to,
+            track,
+            0.5 * TRACK_HEIGHT,
+            section,
+            TRACK,
+        );
+    }
+}
+
+/// The colour, height above the track and body height of a vehicle, m.
+fn vehicle_look(kind: VehicleKind) -> ([f32; 4], f64, f64) {
+    match kind {
+        VehicleKind::PowerCar => ([0.16, 0.52, 0.36, 1.0], 1.1, 3.4),
+        VehicleKind::Coach => ([0.88, 0.88, 0.84, 1.0], 1.1, 3.2),
+        VehicleKind::Locomotive => ([0.45, 0.27, 0.60, 1.0], 1.1, 3.6),
+        VehicleKind::Distributed => (STRIP, 0.0, 0.8),
+    }
+}
+
+/// The load on the deck: the strip as a loaded band, a train as its vehicles (rigid boxes
+/// whose ends ride on the deformed deck) and its wheelsets at the axles' positions.
+fn load_on_deck(out: &mut Vec<MeshVertex>, shape: Deformed<'_>, track: f64, load: DeckLoad<'_>) {
+    let span = shape.field.span;
+    let (lo, hi) = (-APPROACH * span, (1.0 + APPROACH) * span);
+    match load {
+        DeckLoad::Strip { front, length } => {
+            // Wider than the track, so that the load reads as a band on the deck.
+            let section = Section::Box {
+                width: (0.4 * shape.field.width).max(TRACK_WIDTH) as f32,
+                height: 1.0,
+            };
+            let (tail, head) = ((front - length).max(0.0), front.min(span));
+            band(
+                out,
+                shape,
+                tail,
+                head,
+                track,
+                TRACK_HEIGHT + 0.5,
+                section,
+                STRIP,
+            );
+        }
+        DeckLoad::Train { front, train } => {
+            let mut distributed = Vec::new();
+            for v in &train.vehicles {
+                let (colour, lift, height) = vehicle_look(v.kind);
+                // Bodies a little shorter than their share, so coaches read apart.
+                let gap = if v.kind == VehicleKind::Distributed {
+                    0.0
+                } else {
+                    0.3
+                };
+                let (rear, head) = (front - v.rear + gap, front - v.front - gap);
+                if v.kind == VehicleKind::Distributed {
+                    distributed.push((rear, head));
+                }
+                let (rear, head) = (rear.max(lo), head.min(hi));
+                if head <= rear {
+                    continue;
+                }
+                let z = TRACK_HEIGHT + lift + 0.5 * height;
+                let (pr, across_r) = shape.deck(rear, track, z);
+                let (ph, across_h) = shape.deck(head, track, z);
+                let width = if v.kind == VehicleKind::Distributed {
+                    TRACK_WIDTH
+                } else {
+                    2.9
+                };
+                let section = Section::Box {
+                    width: width as f32,
+                    height: height as f32,
+                };
+                let er = end_across(pr, ph - pr, across_r, colour);
+                let eh = end_across(ph, ph - pr, across_h, colour);
+                prism(out, section, &er, &eh, true);
+            }
+            let wheel = Section::Round {
+                radius: 0.46,
+                sides: 8,
+            };
+            for a in &train.axles {
+                let x = front - a.position;
+                let lumped = distributed.iter().any(|(r, h)| (*r..=*h).contains(&x));
+                if lumped || !(lo..=hi).contains(&x) {
+                    continue;
+                }
+                let (p0, _) = shape.deck(x, track - 0.75, TRACK_HEIGHT + 0.46);
+                let (p1, _) = shape.deck(x, track + 0.75, TRACK_HEIGHT + 0.46);
+                let e0 = End::across(p0, p1 - p0, WHEEL);
+                let e1 = End::across(p1, p1 - p0, WHEEL);
+                prism(out, wheel, &e0, &e1, true);
+            }
+        }
+    }
+}
+
+/// An arrow standing on the deck: a square shaft and a cone for its head.
+fn arrow(out: &mut Vec<MeshVertex>, shape: Deformed<'_>, a: &Arrow) {
+    let len = a.length;
+    if !(len.is_finite() && len.abs() > 1e-3) {
+        return;
+    }
+    let c = [a.colour[0], a.colour[1], a.colour[2], 1.0];
+    let (surface, _) = shape.deck(a.x1, a.lateral, TRACK_HEIGHT);
+    let up = Vec3::Z * len.abs() as f32;
+    // Up: from the deck to above it; down: from above onto the deck.
+    let (tail, tip) = if len > 0.0 {
+        (surface, surface + up)
+    } else {
+        (surface + up, surface)
+    };
+    let dir = (tip - tail).normalize_or(Vec3::Z);
+    let head = (0.35 * len.abs()).min(4.0) as f32;
+    let neck = tip - dir * head;
+    let shaft = Section::Box {
+        width: 0.5,
+        height: 0.5,
+    };
+    prism(
+        out,
+        shaft,
+        &End::across(tail, dir, c),
+        &End::across(neck, dir, c),
+        true,
+    );
+    let cone = Section::Round {
+        radius: 1.2,
+        sides: 6,
+    };
+    let base = End::across(neck, dir, c);
+    let point = End {
+        centre: tip,
+        u: Vec3::ZERO,
+        v: Vec3::ZERO,
+        ..base
+    };
+    prism(out, cone, &base, &point, true);
 }
 
 /// Builds the legend for a colouring of a state.
@@ -173,153 +598,100 @@ fn quantity_value(field: &MemberField, state: &FieldState, q: Quantity, i: usize
     }
 }
 
-/// The vertices of a frame.
-pub fn build(input: &SceneInput<'_>) -> (Vec<RibbonVertex>, Option<Legend>) {
+/// The triangles of a frame and its legend.
+pub fn build(input: &SceneInput<'_>) -> (Frame, Option<Legend>) {
     let field = input.field;
-    let mut out = Vec::with_capacity(field.segments.len() * 12);
+    let bodies = Bodies::of(field);
+    let mut out = Vec::with_capacity(field.segments.len() * 60);
     let legend = legend(input);
-    if input.ghost || input.state.is_none() {
-        let alpha = if input.state.is_none() { 1.0 } else { GHOST[3] };
-        for s in &field.segments {
-            let (a, b) = (field.base(s.from), field.base(s.to));
-            let f = |p: [f64; 3]| [p[0] as f32, p[1] as f32, p[2] as f32];
-            let c = [GHOST[0], GHOST[1], GHOST[2], alpha];
-            push_segment(&mut out, f(a), f(b), c, c, s.kind.width().min(2.0));
-        }
+    let still = Deformed {
+        field,
+        state: None,
+        scale: 0.0,
+    };
+    if input.ghost && input.state.is_some() {
+        members(&mut out, &bodies, still, |_| GHOST);
     }
+    let ghost = out.len();
+    fixtures(&mut out, &bodies, field, input.track);
     let scale = finite_or_zero(input.exaggeration);
-    if let Some(state) = input.state {
-        let largest = state
-            .displacement
-            .iter()
-            .map(|d| finite_or_zero((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()))
-            .fold(0.0, f64::max);
-        let grey = [0.55, 0.57, 0.60];
-        let colour_of = |i: usize| -> [f32; 4] {
-            let rgb = match (input.colouring, &legend) {
-                (Colouring::Quantity(q), Some(l)) => match quantity_value(field, state, q, i) {
-                    Some(v) => l.colour(v / 1e3),
-                    None => grey,
-                },
-                (Colouring::Displacement, Some(l)) => {
-                    let d = state.displacement.get(i).copied().unwrap_or([0.0; 3]);
-                    let m = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                    l.colour(if largest > 0.0 { m / largest } else { 0.0 })
-                }
-                (Colouring::HangerDaf(dafs), Some(l)) => match field.hanger_of(i) {
-                    Some(h) => l.colour(dafs.get(h).copied().unwrap_or(1.0)),
-                    None => grey,
-                },
-                _ => grey,
+    let shape = match input.state {
+        None => {
+            members(&mut out, &bodies, still, |_| UNDEFORMED);
+            still
+        }
+        Some(state) => {
+            let shape = Deformed {
+                field,
+                state: Some(state),
+                scale,
             };
-            [rgb[0], rgb[1], rgb[2], 1.0]
-        };
-        for s in &field.segments {
-            push_segment(
-                &mut out,
-                deformed(field, state, s.from, scale),
-                deformed(field, state, s.to, scale),
-                colour_of(s.from),
-                colour_of(s.to),
-                s.kind.width(),
-            );
+            let colour = member_colours(input, state, legend.as_ref());
+            members(&mut out, &bodies, shape, colour);
+            shape
         }
-    }
-    // The comparison girders go over the coloured members, each in its own colour.
-    for o in input.overlays {
+    };
+    track_band(&mut out, shape, input.track);
+    // The comparison's girders: tubes over the deck, side by side across it.
+    for (k, o) in input.overlays.iter().enumerate() {
         let c = [o.colour[0], o.colour[1], o.colour[2], 1.0];
-        for s in field
-            .segments
-            .iter()
-            .filter(|s| s.kind == SegmentKind::Girder)
-        {
-            push_segment(
-                &mut out,
-                deformed(field, o.state, s.from, scale),
-                deformed(field, o.state, s.to, scale),
-                c,
-                c,
-                3.0,
-            );
-        }
+        let other = Deformed {
+            field,
+            state: Some(o.state),
+            scale,
+        };
+        let lateral = -0.4 * field.width + 0.16 * field.width * k as f64;
+        let tube = Section::Round {
+            radius: (field.span / 400.0) as f32,
+            sides: 6,
+        };
+        band(&mut out, other, 0.0, field.span, lateral, 3.0, tube, c);
     }
-    if let Some(state) = input.state
-        && let Some(strip) = input.strip
-    {
-        strip_vertices(&mut out, field, state, strip, scale);
+    if let Some(load) = input.load {
+        load_on_deck(&mut out, shape, input.track, load);
     }
     for a in input.arrows {
-        arrow_vertices(&mut out, a);
+        arrow(&mut out, shape, a);
     }
-    (out, legend)
+    (
+        Frame {
+            vertices: out,
+            ghost,
+        },
+        legend,
+    )
 }
 
-/// A shaft and a two-stroke head in the plane of the shaft and X1; non-finite or
-/// zero-length arrows are skipped.
-fn arrow_vertices(out: &mut Vec<RibbonVertex>, a: &Arrow) {
-    let d = [
-        a.to[0] - a.from[0],
-        a.to[1] - a.from[1],
-        a.to[2] - a.from[2],
-    ];
-    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    if !(len.is_finite() && len > 1e-6) {
-        return;
-    }
-    let c = [a.colour[0], a.colour[1], a.colour[2], 1.0];
-    push_segment(out, a.from, a.to, c, c, 2.5);
-    let head = 0.3 * len;
-    let u = [d[0] / len, d[1] / len, d[2] / len];
-    // A side direction: X1 unless the arrow runs along X1, then X3.
-    let side = if u[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    for sign in [-1.0f32, 1.0] {
-        let p = [
-            a.to[0] - head * u[0] + sign * 0.5 * head * side[0],
-            a.to[1] - head * u[1] + sign * 0.5 * head * side[1],
-            a.to[2] - head * u[2] + sign * 0.5 * head * side[2],
-        ];
-        push_segment(out, a.to, p, c, c, 2.5);
-    }
-}
-
-/// The strip as a thick orange band riding on the deformed girder.
-fn strip_vertices(
-    out: &mut Vec<RibbonVertex>,
-    field: &MemberField,
-    state: &FieldState,
-    strip: Strip,
-    scale: f64,
-) {
-    let tail = (strip.front - strip.length).max(0.0);
-    let head = strip.front.min(field.span);
-    if head <= tail {
-        return;
-    }
-    for s in field
-        .segments
+/// Each sample's colour in the input's colouring.
+fn member_colours<'a>(
+    input: &'a SceneInput<'a>,
+    state: &'a FieldState,
+    legend: Option<&'a Legend>,
+) -> impl Fn(usize) -> [f32; 4] + 'a {
+    let field = input.field;
+    let largest = state
+        .displacement
         .iter()
-        .filter(|s| s.kind == SegmentKind::Girder)
-    {
-        let (xa, xb) = (field.base(s.from)[0], field.base(s.to)[0]);
-        if xb < tail || xa > head || field.base(s.from)[1].abs() > 1e-9 {
-            continue;
-        }
-        let lift = |mut p: [f32; 3]| {
-            p[1] += strip.eccentricity as f32;
-            p[2] += 0.8;
-            p
+        .map(|d| finite_or_zero((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()))
+        .fold(0.0, f64::max);
+    let grey = [0.55, 0.57, 0.60];
+    move |i: usize| -> [f32; 4] {
+        let rgb = match (input.colouring, legend) {
+            (Colouring::Quantity(q), Some(l)) => match quantity_value(field, state, q, i) {
+                Some(v) => l.colour(v / 1e3),
+                None => grey,
+            },
+            (Colouring::Displacement, Some(l)) => {
+                let d = state.displacement.get(i).copied().unwrap_or([0.0; 3]);
+                let m = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                l.colour(if largest > 0.0 { m / largest } else { 0.0 })
+            }
+            (Colouring::HangerDaf(dafs), Some(l)) => match field.hanger_of(i) {
+                Some(h) => l.colour(dafs.get(h).copied().unwrap_or(1.0)),
+                None => grey,
+            },
+            _ => grey,
         };
-        push_segment(
-            out,
-            lift(deformed(field, state, s.from, scale)),
-            lift(deformed(field, state, s.to, scale)),
-            STRIP,
-            STRIP,
-            7.0,
-        );
+        [rgb[0], rgb[1], rgb[2], 1.0]
     }
 }
