@@ -9,6 +9,7 @@ pub mod assembly;
 pub mod atomic_file;
 pub mod elements;
 pub mod error;
+pub mod fonts;
 pub mod loads;
 pub mod model;
 #[cfg(not(target_arch = "wasm32"))]

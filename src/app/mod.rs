@@ -82,7 +82,7 @@ impl PlotTab {
     pub fn label(self) -> &'static str {
         match self {
             Self::History => "Time history",
-            Self::DafCurve => "DAF vs θ",
+            Self::DafCurve => "DAF vs ϑ",
             Self::Spectrum => "Spectrum",
             Self::Modes => "Modes",
             Self::CodeCheck => "Code check",
@@ -254,6 +254,19 @@ impl TiedArchApp {
     /// Builds the app: installs the wgpu pipeline and starts the solver thread.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> std::io::Result<Self> {
         let gpu = view3d::install(cc);
+        // DejaVu Sans after egui's fonts, for the paper's ϑ (U+03D1) they lack.
+        let fallback = |family| egui::epaint::text::InsertFontFamily {
+            family,
+            priority: egui::epaint::text::FontPriority::Lowest,
+        };
+        cc.egui_ctx.add_font(egui::epaint::text::FontInsert::new(
+            "DejaVuSans",
+            egui::FontData::from_static(crate::fonts::DEJAVU_SANS),
+            vec![
+                fallback(egui::FontFamily::Proportional),
+                fallback(egui::FontFamily::Monospace),
+            ],
+        ));
         let ctx = cc.egui_ctx.clone();
         let solver = SolverHandle::spawn(
             options.scenario.clone(),
@@ -525,6 +538,7 @@ impl eframe::App for TiedArchApp {
             if let solver::RunStatus::Rejected(why) = &snap.status {
                 panels::banner(ui, &format!("The bridge could not be built: {why}"));
             }
+            let caption = caption(&snap, &self.view);
             view3d::view_ui(
                 ui,
                 &mut self.view.camera,
@@ -534,6 +548,7 @@ impl eframe::App for TiedArchApp {
                     &snap,
                     self.view.inertial_arrows && self.view.tab != PlotTab::Modes,
                 ),
+                &caption,
                 gpu,
             );
         });
@@ -670,6 +685,34 @@ fn view_key(snap: &Snapshot, arrows: bool) -> Vec<(String, egui::Color32)> {
         }
     }
     key
+}
+
+/// The "what you are seeing" sentence under the view: the mode shown, or the load and
+/// what the mass model adds, with the scale of the picture.
+fn caption(snap: &Snapshot, view: &ViewState) -> String {
+    if view.tab == PlotTab::Modes
+        && let Some(m) = snap.modes.get(view.mode)
+    {
+        return format!(
+            "Mode {} ({:.3} Hz, {}): the bridge's free vibration about the prestressed \
+             dead-load state, its largest displacement drawn 5 % of the span; ghost: the \
+             undeformed bridge.",
+            m.index,
+            m.frequency_hz,
+            m.class.name()
+        );
+    }
+    let load = match snap.train.as_deref() {
+        Some(t) => format!("{}: {} axles", t.name, t.axles.len()),
+        None => format!("the strip p over L_p = {:.0} m", snap.strip_length),
+    };
+    format!(
+        "{load} at c = {:.1} m/s; {}. Displacements drawn {:.0}× larger, coloured by {}.",
+        snap.speed_mps,
+        model_choice::meaning(snap.settings.model),
+        view.exaggeration,
+        view.quantity.label()
+    )
 }
 
 /// The colours of the comparison's girders, named (empty unless comparing).

@@ -134,7 +134,7 @@ pub fn status_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
             RunStatus::Rejected(_) => "rejected".into(),
         };
         ui.label(format!(
-            "{} θ = {:.2}: {status}; t = {:.2} / {:.2} s, front at {:.1} m",
+            "{} ϑ = {:.2}: {status}; t = {:.2} / {:.2} s, front at {:.1} m",
             label(snap.settings.model),
             snap.settings.theta,
             snap.time,
@@ -301,7 +301,7 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     ui.add_space(6.0);
     ui.heading("Speed");
     let scale = snap.speed_scale;
-    ui.add(egui::Slider::new(&mut settings.theta, THETA_RANGE).text("θ"));
+    ui.add(egui::Slider::new(&mut settings.theta, THETA_RANGE).text("ϑ"));
     let c = settings.theta * scale;
     ui.horizontal(|ui| {
         ui.label(format!("c = {c:.1} m/s ="));
@@ -321,6 +321,20 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             settings.theta = kmh / 3.6 / scale;
         }
     });
+    // The moving mass's stability limit with the whole span loaded by the strip.
+    if let Some(limit) = snap.whole_span_limit()
+        && settings.theta > limit
+    {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            format!(
+                "Past the moving mass's stability limit ϑ = {limit:.3} (c = {:.0} m/s, whole \
+                 span loaded): no stable state under the centripetal term; NSA and NSA-C \
+                 diverge here.",
+                limit * scale
+            ),
+        );
+    }
     ui.add_space(6.0);
     ui.heading("Mass model");
     ui.horizontal(|ui| {

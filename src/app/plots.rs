@@ -234,7 +234,7 @@ fn history_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
                 p.line(
                     Line::new(
                         format!(
-                            "{} θ={:.2}",
+                            "{} ϑ={:.2}",
                             label(snap.settings.model),
                             snap.settings.theta
                         ),
@@ -282,7 +282,7 @@ fn history_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
 /// How near a click must be to a curve's point to play it, px.
 const CLICK_RADIUS: f32 = 12.0;
 
-/// The point (model, θ) of `points` (with their screen positions) nearest `at`, within
+/// The point (model, ϑ) of `points` (with their screen positions) nearest `at`, within
 /// `radius` px.
 fn point_under(
     points: impl Iterator<Item = (MassModel, f64, egui::Pos2)>,
@@ -305,16 +305,10 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         .zip(thetas.first())
         .map_or(0.0, |(b, a)| b - a);
     // The band past the stability limit applies where the strip covers the whole span.
-    let limit = snap.stability_limit_theta.filter(|_| {
-        strip
-            && snap
-                .bridge
-                .as_ref()
-                .is_some_and(|b| b.scenario.load.lp_ratio >= 1.0)
-    });
+    let limit = snap.whole_span_limit();
     ui.horizontal_wrapped(|ui| {
         let what = match (thetas.first(), thetas.last(), strip) {
-            (Some(a), Some(b), true) => format!("θ = {a:.2} … {b:.2}"),
+            (Some(a), Some(b), true) => format!("ϑ = {a:.2} … {b:.2}"),
             (Some(a), Some(b), false) => format!(
                 "{:.0} … {:.0} km/h, {}",
                 a * snap.speed_scale * 3.6,
@@ -337,13 +331,13 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         ui.small("Click a point to play its passage.");
         if let Some(l) = limit {
             ui.small(format!(
-                "Past θ = {l:.3} the whole span loaded has no stable equilibrium under the centripetal term: NSA and NSA-C are not run there (no design value)."
+                "Past ϑ = {l:.3} the whole span loaded has no stable equilibrium under the centripetal term: NSA and NSA-C are not run there (no design value)."
             ));
         }
     });
     // A second speed axis in km/h (ϑ is eq. 13's scale, far from train speeds).
     let scale = snap.speed_scale;
-    let mut axes = vec![AxisHints::new_x().label("θ [-]")];
+    let mut axes = vec![AxisHints::new_x().label("ϑ [-]")];
     if scale > 0.0 {
         axes.push(
             AxisHints::new_x()
@@ -373,7 +367,14 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         )
         .custom_x_axes(axes)
         .y_axis_label(format!("DAF of {} [-]", r.label()))
-        .include_x(0.0)
+        // The x-range is the sweep's (and the current passage's), not from zero.
+        .include_x(
+            thetas
+                .first()
+                .copied()
+                .unwrap_or(0.0)
+                .min(snap.settings.theta),
+        )
         .include_x(top)
         .include_y(1.0)
         .show(ui, |p| {
@@ -396,9 +397,9 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 p.line(Line::new(label(m), pts.clone()).color(colour(m)));
                 p.points(Points::new(label(m), pts).color(colour(m)).radius(2.5));
             }
-            // The current passage: a line at its θ and a marker on its model's curve.
+            // The current passage: a line at its ϑ and a marker on its model's curve.
             let theta = snap.settings.theta;
-            let current = format!("current θ = {theta:.3}");
+            let current = format!("current ϑ = {theta:.3}");
             p.vline(VLine::new(current.clone(), theta).color(egui::Color32::YELLOW));
             if let Some(v) = curve_at(&curve_of(snap.settings.model), theta, 2.5 * step) {
                 p.points(

@@ -39,7 +39,7 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 use web_time::Instant;
 
-/// Playback rate at start, simulated s per wall s: paper-300's passage at θ = 0.38 takes
+/// Playback rate at start, simulated s per wall s: paper-300's passage at ϑ = 0.38 takes
 /// about 5 s, so it is shown at a quarter of real time.
 pub const DEFAULT_PLAYBACK_RATE: f64 = 0.25;
 
@@ -286,6 +286,17 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// The moving mass's stability limit as ϑ where it applies: the strip covering the
+    /// whole span (L_p/L ≥ 1).
+    pub fn whole_span_limit(&self) -> Option<f64> {
+        let whole_span = self.settings.load == LoadChoice::Strip
+            && self
+                .bridge
+                .as_ref()
+                .is_some_and(|b| b.scenario.load.lp_ratio >= 1.0);
+        self.stability_limit_theta.filter(|_| whole_span)
+    }
+
     fn empty() -> Self {
         Self {
             serial: 0,

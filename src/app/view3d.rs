@@ -67,9 +67,11 @@ pub fn view_ui(
     frame: Arc<Frame>,
     legend: Option<&Legend>,
     key: &[(String, egui::Color32)],
+    caption: &str,
     gpu: bool,
 ) -> egui::Response {
-    let size = ui.available_size();
+    // The caption's line under the view.
+    let size = ui.available_size() - egui::vec2(0.0, 20.0);
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
     if response.dragged_by(egui::PointerButton::Primary) {
         let d = response.drag_delta();
@@ -110,17 +112,20 @@ pub fn view_ui(
         legend_ui(&painter, rect, l);
     }
     key_ui(&painter, rect, key);
+    ui.small(caption);
     response
 }
 
-/// Names the comparison girders' colours at the top right of the view.
+/// Names the comparison girders' colours and the arrows at the top left of the view.
 fn key_ui(painter: &egui::Painter, rect: egui::Rect, key: &[(String, egui::Color32)]) {
     if key.is_empty() {
         return;
     }
     let font = egui::FontId::proportional(12.0);
     let (w, row) = (230.0, 17.0);
-    let origin = egui::pos2(rect.right() - w - 12.0, rect.top() + 40.0);
+    // Top left, clear of the colour legend (bottom right) and of the browser's window
+    // (top right on the web).
+    let origin = egui::pos2(rect.left() + 20.0, rect.top() + 14.0);
     let bg = egui::Rect::from_min_size(
         origin - egui::vec2(8.0, 6.0),
         egui::vec2(w + 16.0, row * key.len() as f32 + 12.0),

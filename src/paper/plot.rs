@@ -11,11 +11,10 @@ use std::path::Path;
 
 /// The font every text is drawn with (DejaVu Sans, committed with its licence).
 pub const FONT: &str = "sans-serif";
-static DEJAVU: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the committed font with plotters (idempotent).
 pub fn register_font() {
-    let _ = plotters::style::register_font(FONT, FontStyle::Normal, DEJAVU);
+    let _ = plotters::style::register_font(FONT, FontStyle::Normal, crate::fonts::DEJAVU_SANS);
 }
 
 /// The model palette (Okabe-Ito, colour-blind safe).
