@@ -288,6 +288,10 @@ struct SnapshotArgs {
     /// the frame times of the 3D view alone.
     #[arg(long, required_unless_present = "out")]
     bench: Option<usize>,
+    /// With --bench: the most MSAA samples per pixel (1: none; the view uses 4 where the
+    /// device has them).
+    #[arg(long, default_value_t = 4, requires = "bench")]
+    msaa: u32,
     /// Output PNG.
     #[arg(long)]
     out: Option<std::path::PathBuf>,
@@ -360,7 +364,7 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
         preset: tiedarch::render::camera::ViewPreset::Perspective,
     };
     if let Some(frames) = args.bench {
-        let t = match snapshot::bench(&request, frames) {
+        let t = match snapshot::bench(&request, frames, args.msaa) {
             Ok(t) => t,
             Err(e) => return Ok(Err(e)),
         };

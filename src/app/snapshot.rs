@@ -115,12 +115,17 @@ pub struct ViewTimes {
 }
 
 /// Runs the passage headless, then builds and renders its view `frames` times (after one
-/// untimed frame), for the renderer's benchmark (`tiedarch snapshot --bench`).
-pub fn bench(request: &SnapshotRequest, frames: usize) -> Result<ViewTimes, String> {
+/// untimed frame) with at most `max_samples` MSAA samples, for the renderer's benchmark
+/// (`tiedarch snapshot --bench`).
+pub fn bench(
+    request: &SnapshotRequest,
+    frames: usize,
+    max_samples: u32,
+) -> Result<ViewTimes, String> {
     let snap = passage(request)?;
     let bridge = snap.bridge.as_ref().ok_or("no bridge was built")?;
     let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
-    let mut gpu = Offscreen::new().map_err(|e| e.to_string())?;
+    let mut gpu = Offscreen::new(max_samples).map_err(|e| e.to_string())?;
     let (w, h) = (request.width, request.height);
     let (frame, view_proj) = frame_of(&snap, request, &field);
     gpu.draw(&frame, view_proj, w, h)

@@ -2,7 +2,7 @@
 //! without a surface, read back to an RGBA image (for `tiedarch snapshot` and its test)
 //! or only waited for (the renderer's benchmark).
 
-use super::pipeline::{MembersPipeline, required_limits, sample_count};
+use super::pipeline::{MSAA_SAMPLES, MembersPipeline, required_limits, sample_count};
 use super::scene::Frame;
 use std::fmt;
 
@@ -32,12 +32,12 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 impl Offscreen {
     /// Opens the device (`WGPU_BACKEND` picks the backend) and builds the pipeline, with
-    /// MSAA where the adapter has it.
-    pub fn new() -> Result<Self, RenderError> {
-        pollster::block_on(Self::open())
+    /// at most `max_samples` MSAA samples where the adapter has them (1: none).
+    pub fn new(max_samples: u32) -> Result<Self, RenderError> {
+        pollster::block_on(Self::open(max_samples))
     }
 
-    async fn open() -> Result<Self, RenderError> {
+    async fn open(max_samples: u32) -> Result<Self, RenderError> {
         let err = |what: &str, e: &dyn fmt::Display| RenderError(format!("{what}: {e}"));
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
@@ -58,7 +58,8 @@ impl Offscreen {
             })
             .await
             .map_err(|e| err("no device", &e))?;
-        let pipeline = MembersPipeline::new(&device, FORMAT, sample_count(&adapter, FORMAT));
+        let samples = sample_count(&adapter, FORMAT).min(max_samples.max(1));
+        let pipeline = MembersPipeline::new(&device, FORMAT, samples);
         Ok(Self {
             device,
             queue,
@@ -191,12 +192,12 @@ impl Offscreen {
 }
 
 /// Renders `frame` with the camera matrix `view_proj` into a `width × height` RGBA8 image
-/// on a new offscreen device.
+/// on a new offscreen device, with MSAA where the adapter has it.
 pub fn render_rgba(
     frame: &Frame,
     view_proj: glam::Mat4,
     width: u32,
     height: u32,
 ) -> Result<image::RgbaImage, RenderError> {
-    Offscreen::new()?.render(frame, view_proj, width, height)
+    Offscreen::new(MSAA_SAMPLES)?.render(frame, view_proj, width, height)
 }
