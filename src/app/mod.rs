@@ -759,3 +759,65 @@ pub fn run_native(options: AppOptions) -> Result<(), String> {
     )
     .map_err(|e| e.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_drawn_state_glides_from_where_it_was_to_the_latest_and_waits_there() {
+        let state = |w: f64| FieldState {
+            displacement: vec![[0.0, 0.0, w]],
+            axial: vec![10.0 * w],
+            moment: vec![0.0],
+            rotation: vec![[w, 0.0, 0.0]],
+        };
+        let (from, to) = (state(0.0), state(-2.0));
+        let mut m = Motion {
+            from_t: 1.0,
+            to_t: 1.1,
+            shown_t: 1.0,
+            from_front: 100.0,
+            to_front: 112.0,
+        };
+        assert_eq!(m.alpha(), 0.0);
+        m.shown_t = 1.025;
+        assert!((m.alpha() - 0.25).abs() < 1e-12);
+        assert!((m.front() - 103.0).abs() < 1e-9);
+        let mut shown = FieldState::default();
+        shown.lerp_into(&from, &to, m.alpha());
+        assert!((shown.displacement[0][2] + 0.5).abs() < 1e-12);
+        assert!((shown.axial[0] + 5.0).abs() < 1e-12);
+        assert!((shown.rotation[0][0] + 0.5).abs() < 1e-12);
+        // Past the latest state's time the view waits there; a jump has nothing to glide.
+        m.shown_t = 2.0;
+        assert_eq!(m.alpha(), 1.0);
+        assert_eq!(m.front(), 112.0);
+        let jump = Motion {
+            from_t: 3.0,
+            to_t: 3.0,
+            shown_t: 3.0,
+            from_front: 7.0,
+            to_front: 7.0,
+        };
+        assert_eq!(jump.alpha(), 1.0);
+    }
+
+    #[test]
+    fn the_arrow_scale_is_a_round_number_that_keeps_the_largest_part_within_6_percent() {
+        use crate::loads::moving_strip::InertialForce;
+        let mut snap = Snapshot::empty();
+        snap.inertial = Arc::new(vec![InertialForce {
+            x1: 10.0,
+            standard: 13.6e3,
+            coriolis: -30.0e3,
+            centripetal: 20.8e3,
+        }]);
+        // 30 kN/m over 6 % of 300 m = 18 m wants 1.67 kN/m per metre: 2 kN/m.
+        let scale = arrow_scale(&snap, 300.0).expect("a scale");
+        assert!((scale - 2e3).abs() < 1e-9, "{scale}");
+        assert!(30.0e3 / scale <= 0.06 * 300.0);
+        snap.inertial = Arc::new(Vec::new());
+        assert_eq!(arrow_scale(&snap, 300.0), None);
+    }
+}

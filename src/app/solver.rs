@@ -297,7 +297,8 @@ impl Snapshot {
         self.stability_limit_theta.filter(|_| whole_span)
     }
 
-    fn empty() -> Self {
+    /// The snapshot before the first bridge.
+    pub(crate) fn empty() -> Self {
         Self {
             serial: 0,
             bridge_generation: 0,
