@@ -706,8 +706,13 @@ fn caption(snap: &Snapshot, view: &ViewState) -> String {
         Some(t) => format!("{}: {} axles", t.name, t.axles.len()),
         None => format!("the strip p over L_p = {:.0} m", snap.strip_length),
     };
+    let arrows = if view.inertial_arrows && !snap.inertial.is_empty() {
+        " Arrows: the strip's inertial force per metre in its parts, in the key's scale."
+    } else {
+        ""
+    };
     format!(
-        "{load} at c = {:.1} m/s; {}. Displacements drawn {:.0}× larger, coloured by {}.",
+        "{load} at c = {:.1} m/s; {}. Displacements drawn {:.0}× larger, coloured by {}.{arrows}",
         snap.speed_mps,
         model_choice::meaning(snap.settings.model),
         view.exaggeration,

@@ -37,12 +37,10 @@ pub fn label(model: MassModel) -> String {
 pub fn meaning(model: MassModel) -> &'static str {
     match model {
         MassModel::Mfm => "MFM: the load is a moving force; its mass is left out",
-        MassModel::Sa => {
-            "SA: the load's mass rides on the deck and adds its inertia −λü (blue arrows)"
-        }
+        MassModel::Sa => "SA: the load's mass rides on the deck and adds its inertia −λü",
         MassModel::Nsa => {
             "NSA: the moving mass also follows the deck's slope and curvature at speed c: \
-             Coriolis −2λc u̇' (pink) and centripetal −λc²u'' (yellow) act beside −λü"
+             Coriolis −2λc u̇' and centripetal −λc²u'' act beside −λü"
         }
         MassModel::NsaC => {
             "NSA-C: NSA with the mass entering and leaving the span at the strip's front and \

@@ -460,7 +460,7 @@ fn load_on_deck(out: &mut Vec<MeshVertex>, shape: Deformed<'_>, track: f64, load
                 let gap = if v.kind == VehicleKind::Distributed {
                     0.0
                 } else {
-                    0.3
+                    0.5
                 };
                 let (rear, head) = (front - v.rear + gap, front - v.front - gap);
                 if v.kind == VehicleKind::Distributed {
