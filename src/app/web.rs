@@ -255,8 +255,10 @@ pub fn frame_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         }
         // Where the buttons are, for scripts: Play, CSV, PNG.
         let mut rects = [None; 3];
+        // Below the view's toolbar, over the view's top right: clear of the toolbar, the
+        // key (top left) and the colour legend (bottom right).
         egui::Window::new("Browser")
-            .anchor(egui::Align2::RIGHT_TOP, [-8.0, 36.0])
+            .anchor(egui::Align2::RIGHT_TOP, [-8.0, 100.0])
             .resizable(false)
             .collapsible(true)
             .show(&ctx, |ui| {
