@@ -4,7 +4,7 @@
 //! `paint`), the colour legend and the banners.
 
 use crate::render::camera::OrbitCamera;
-use crate::render::pipeline::{MembersPipeline, sample_count};
+use crate::render::pipeline::{MembersPipeline, window_sample_count};
 use crate::render::scene::{ColourMap, Frame, Legend};
 use eframe::egui;
 use eframe::egui_wgpu;
@@ -53,7 +53,7 @@ pub fn install(cc: &eframe::CreationContext<'_>) -> bool {
     let Some(rs) = cc.wgpu_render_state.as_ref() else {
         return false;
     };
-    let samples = sample_count(&rs.adapter, rs.target_format);
+    let samples = window_sample_count(&rs.adapter, rs.target_format);
     let pipeline = MembersPipeline::new(&rs.device, rs.target_format, samples);
     rs.renderer.write().callback_resources.insert(pipeline);
     true

@@ -57,6 +57,18 @@ pub fn sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32
     }
 }
 
+/// The MSAA sample count of the window's view: [`sample_count`], except on a software
+/// rasteriser (a CPU adapter such as lavapipe), where 4× MSAA made the view three times
+/// as costly (`tiedarch snapshot --bench`, 1280×720: 69 ms against 23 ms) and the frame
+/// would not keep to 33 ms; the offscreen snapshot keeps its MSAA.
+pub fn window_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        1
+    } else {
+        sample_count(adapter, format)
+    }
+}
+
 /// The view's own render target at one size.
 #[derive(Debug)]
 struct Target {
