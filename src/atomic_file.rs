@@ -2,7 +2,9 @@
 //! REPORT.md, cache entries) is first written to a temporary file in the same folder,
 //! flushed to disk and then renamed over its name. A rename within one file system is
 //! atomic, so a Ctrl-C, a kill or a crash leaves the previous file or the new one, never a
-//! truncated one; at worst a hidden `.tmp-<pid>-<n>-<name>` file is left beside it.
+//! truncated one; at worst a hidden `.tmp-<pid>-<n>-<name>` file is left beside it. Such a
+//! leftover is never read as an output ([`is_temporary`]: `tiedarch merge` skips them) and
+//! is removed by the next whole write of the same file once its process has gone.
 
 use std::ffi::OsString;
 use std::fs;
@@ -31,12 +33,51 @@ pub fn write_atomically_with(
         let _ = fs::remove_file(&tmp);
     }
     result?;
+    remove_leftovers(path);
     // The rename itself reaches the disk with the folder's entry (best effort: not every
     // platform can open a folder).
     if let Ok(dir) = fs::File::open(folder(path)) {
         let _ = dir.sync_all();
     }
     Ok(())
+}
+
+/// Whether `path` names a temporary file of [`write_atomically_with`]
+/// (`.tmp-<pid>-<n>-<name>`): a write under way, or one a crash left behind.
+pub fn is_temporary(path: &Path) -> bool {
+    temporary_parts(path).is_some()
+}
+
+/// The process id and target name of a temporary file's name.
+fn temporary_parts(path: &Path) -> Option<(u32, String)> {
+    let name = path.file_name()?.to_str()?;
+    let mut parts = name.strip_prefix(".tmp-")?.splitn(3, '-');
+    let pid = parts.next()?.parse().ok()?;
+    parts.next()?.parse::<u64>().ok()?;
+    Some((pid, parts.next()?.to_string()))
+}
+
+/// Removes the temporary files of `path` that processes which have ended left behind (an
+/// interrupted write of an earlier run). Best effort, and only where the system lists its
+/// processes in `/proc`: a file of a process that may still be writing is left alone.
+fn remove_leftovers(path: &Path) {
+    let (Some(name), Ok(entries)) = (path.file_name(), fs::read_dir(folder(path))) else {
+        return;
+    };
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    for entry in entries.flatten() {
+        let leftover = entry.path();
+        if let Some((pid, target)) = temporary_parts(&leftover)
+            && *target == *name
+            && pid != std::process::id()
+            && !proc.join(pid.to_string()).exists()
+        {
+            let _ = fs::remove_file(&leftover);
+        }
+    }
 }
 
 /// The folder `path` is in (`.` for a bare file name).
@@ -110,6 +151,37 @@ mod tests {
         assert_eq!(e.to_string(), "the writer stopped");
         assert_eq!(fs::read_to_string(&path).unwrap(), "old");
         assert_eq!(entries(&dir), ["fig.png"]);
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    /// Issue 14: a write killed before its rename left `.tmp-<pid>-<n>-<name>` beside the
+    /// file for good (and `tiedarch merge` read such a leftover as a shard). The next whole
+    /// write of the file removes the leftovers of processes that have ended; another
+    /// file's temporary files and a live process's stay.
+    #[test]
+    fn issue14_a_killed_write_left_its_temporary_file_for_good() {
+        let dir = scratch("leftover");
+        let path = dir.join("rows.json");
+        // No process has this id (above Linux's largest, 2^22).
+        let dead = dir.join(".tmp-4294967295-0-rows.json");
+        let live = dir.join(format!(".tmp-{}-999999-rows.json", std::process::id()));
+        let other = dir.join(".tmp-4294967295-0-other.json");
+        for p in [&dead, &live, &other] {
+            fs::write(p, "{\"half").unwrap();
+        }
+        assert!(is_temporary(&dead) && is_temporary(&live) && !is_temporary(&path));
+        assert!(!is_temporary(Path::new(".tmp-x-0-rows.json")));
+        write_atomically(&path, "{}").unwrap();
+        let mut expected = vec![
+            format!(".tmp-{}-999999-rows.json", std::process::id()),
+            ".tmp-4294967295-0-other.json".to_string(),
+            "rows.json".to_string(),
+        ];
+        if !Path::new("/proc/self").exists() {
+            expected.push(".tmp-4294967295-0-rows.json".to_string());
+        }
+        expected.sort();
+        assert_eq!(entries(&dir), expected);
         let _ = fs::remove_dir_all(&dir);
     }
 

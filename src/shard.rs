@@ -374,6 +374,8 @@ pub fn read_set(paths: &[PathBuf]) -> Result<Vec<(PathBuf, ShardFile)>, InputErr
             let mut inside: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                // A write under way or one a crash left is not a shard file.
+                .filter(|p| !crate::atomic_file::is_temporary(p))
                 .collect();
             inside.sort();
             found.extend(inside);

@@ -120,6 +120,15 @@ fn three_shards_merge_into_the_unsharded_run_byte_for_byte() {
             file.display()
         );
     }
+    // Issue 14: a shard killed while writing left `.tmp-<pid>-<n>-<name>.json` beside its
+    // file, and merge read it as a shard (half a file: not JSON, or a shard given twice).
+    let name = files[0].file_name().unwrap().to_string_lossy().into_owned();
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    std::fs::write(
+        dir.join("shards").join(format!(".tmp-4294967295-0-{name}")),
+        &text[..text.len() / 2],
+    )
+    .unwrap();
     let merged = ok(tiedarch(&dir, &["merge", "shards"], &[])).stdout;
     assert_eq!(
         std::fs::read(dir.join("merged.csv")).unwrap(),
