@@ -298,7 +298,7 @@ fn snapshot(args: SnapshotArgs) -> Result<Result<(), String>, Error> {
             allowed.to_string(),
         ))
     };
-    let model = parse_model(&args.model)?;
+    let model = parse_model("--model", &args.model)?;
     if !(args.theta.is_finite() && args.theta > 0.0 && args.theta <= 10.0) {
         return Err(bad(
             "--theta",
@@ -469,7 +469,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
             axles,
             distributions,
         } => {
-            let model = parse_model(&model)?;
+            let model = parse_model("--model", &model)?;
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
             let case = Case {
                 model,
@@ -531,7 +531,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
             };
             let models = models
                 .split(',')
-                .map(parse_model)
+                .map(|m| parse_model("--models", m))
                 .collect::<Result<Vec<_>, _>>()?;
             let speeds: Vec<Speed> = match (theta, speed, kmh) {
                 (Some(t), None, None) => parse_range("--theta", &t)?
@@ -562,9 +562,11 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
                     .collect(),
                 None => vec![None],
             };
-            let (combos, cases) = sweep_cases(&sets, &models, &speeds, &lps, integration)?;
+            let part = part(&shard, merged.take(), "shards".into())?;
+            let (combos, cases) =
+                sweep_cases(&sets, &models, &speeds, &lps, integration, shards_of(&part))?;
             let hash = sweep_hash(&scenario, &combos, &cases, no_wall_time)?;
-            let rows = match part(&shard, merged.take(), "shards".into())? {
+            let rows = match part {
                 Part::Whole => {
                     let all: Vec<usize> = (0..cases.len()).collect();
                     sweep_rows(&scenario, &combos, &cases, &all, no_wall_time)?
@@ -662,7 +664,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
             no_wall_time,
             shard,
         } => {
-            let model = parse_model(&model)?;
+            let model = parse_model("--model", &model)?;
             if !integration.linearised() {
                 return Err(InputError::invalid(
                     "--integration",
@@ -672,6 +674,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
                 .into());
             }
             let method = integration.method();
+            let part = part(&shard, merged.take(), "shards".into())?;
             let variant = Variant::new(&scenario.scenario, &scenario.sets)?;
             let gravity = variant.bridge.scenario.steel.gravity;
             let trains = parse_trains(&trains, variant.bridge.model.span, gravity)?;
@@ -714,6 +717,12 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
                 )
                 .into());
             }
+            check_case_count(
+                "--trains/--kmh",
+                1,
+                trains.len() * speeds_kmh.len(),
+                shards_of(&part),
+            )?;
             let top = speeds_kmh.iter().copied().fold(0.0, f64::max);
             let spec = envelope::EnvelopeSpec {
                 trains,
@@ -728,7 +737,7 @@ fn run(command: Command, mut merged: Option<ShardSet>) -> Result<(), Error> {
             let groups: Vec<usize> = (0..spec.trains.len())
                 .flat_map(|t| std::iter::repeat_n(t, spec.speeds_mps.len()))
                 .collect();
-            let points = match part(&shard, merged.take(), "shards".into())? {
+            let points = match part {
                 Part::Whole => {
                     let all: Vec<usize> = (0..spec.trains.len()).collect();
                     run_envelope(&variant, &spec, &all, no_wall_time)?
@@ -834,10 +843,10 @@ fn gui(scenario: &str) -> Result<Result<(), String>, Error> {
     Ok(tiedarch::app::run_native(options))
 }
 
-fn parse_model(name: &str) -> Result<MassModel, InputError> {
-    MassModel::parse(name).ok_or_else(|| {
-        InputError::invalid("--model", format!("`{name}`"), "one of mfm, sa, nsa, nsa-c")
-    })
+/// A mass model's name given to `flag` (`--model`, or one of `--models`' list).
+fn parse_model(flag: &str, name: &str) -> Result<MassModel, InputError> {
+    MassModel::parse(name)
+        .ok_or_else(|| InputError::invalid(flag, format!("`{name}`"), "one of mfm, sa, nsa, nsa-c"))
 }
 
 /// `A:B:STEP` (inclusive of B within a tenth of a step) or a comma list.
@@ -974,21 +983,79 @@ fn write_shard(file: ShardFile, dir: &std::path::Path, what: &str) -> Result<(),
 /// A sweep's case: the index of its variant and the passage.
 type SweepCase = (usize, Case);
 
+/// The most cases one sweep process runs (the whole sweep, or one of its shards): 20 000
+/// passages take 10 to 20 minutes on the reduced model on 2 cores (0.03 to 0.05 s a later
+/// passage of a variant, 0.6 to 1.3 s for each variant's dead state and modes) and hours
+/// linearised (about 1.3 s a passage); the paper's whole reproduction is 361.
+const MAX_SWEEP_CASES: usize = 20_000;
+
+/// The most bridge variants (`--set` combinations) one sweep process builds: 1 000 dead
+/// states with their modes and reduced models take about 10 to 20 minutes on 2 cores.
+const MAX_SWEEP_VARIANTS: usize = 1_000;
+
+/// Refuses a study of `variants` bridge variants of `per_variant` passages each (the lists
+/// of `flags`) where one process of `shards` would build more than [`MAX_SWEEP_VARIANTS`]
+/// variants or run more than [`MAX_SWEEP_CASES`] cases, naming the counts.
+fn check_case_count(
+    flags: &str,
+    variants: usize,
+    per_variant: usize,
+    shards: usize,
+) -> Result<(), InputError> {
+    let total = variants.saturating_mul(per_variant);
+    let per_shard = total.div_ceil(shards.max(1));
+    if variants > MAX_SWEEP_VARIANTS.saturating_mul(shards) || per_shard > MAX_SWEEP_CASES {
+        return Err(InputError::invalid(
+            flags,
+            format!("{variants} bridge variants × {per_variant} passages each = {total} cases"),
+            format!(
+                "at most {MAX_SWEEP_VARIANTS} variants and {MAX_SWEEP_CASES} cases per process (here {shards} shard(s)); split the study with --shard I/N or shorten the lists"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// How many processes share a study's cases: a shard's count; a merge computes nothing,
+/// so no count is too long for it.
+fn shards_of(part: &Part) -> usize {
+    match part {
+        Part::Whole => 1,
+        Part::Shard(s, _) => s.count,
+        Part::Merge(_) => usize::MAX,
+    }
+}
+
 /// Every combination of the `--set KEY=V1,V2` lists (a variant each, in order) and the
-/// sweep's cases: variants outer, then models, strip lengths and speeds.
+/// sweep's cases: variants outer, then models, strip lengths and speeds. A study too long
+/// for `shards` processes ([`check_case_count`]) is refused before any list is built.
 fn sweep_cases(
     sets: &[String],
     models: &[MassModel],
     speeds: &[Speed],
     lps: &[Option<f64>],
     integration: Integration,
+    shards: usize,
 ) -> Result<(Vec<Vec<String>>, Vec<SweepCase>), InputError> {
     let (linearised, method) = (integration.linearised(), Some(integration.method()));
+    let lists = sets
+        .iter()
+        .map(|set| {
+            set.split_once('=')
+                .ok_or_else(|| InputError::SetSyntax { arg: set.clone() })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let variants = lists.iter().fold(1_usize, |n, (_, values)| {
+        n.saturating_mul(values.split(',').count())
+    });
+    check_case_count(
+        "--set/--models/--theta/--speed/--kmh/--lp-ratio",
+        variants,
+        models.len() * lps.len() * speeds.len(),
+        shards,
+    )?;
     let mut combos: Vec<Vec<String>> = vec![Vec::new()];
-    for set in sets {
-        let (key, values) = set
-            .split_once('=')
-            .ok_or_else(|| InputError::SetSyntax { arg: set.clone() })?;
+    for (key, values) in lists {
         combos = combos
             .into_iter()
             .flat_map(|c| {

@@ -183,3 +183,96 @@ fn issue14_an_error_echoed_1e300_as_301_digits() {
         &["`bridge.span`: 1e300 (allowed: a number from 50 to 600 m)"],
     );
 }
+
+/// A command line's words.
+fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
+/// Issue 14: `run --set run.dt=1e-6` ran for hours (8.1 million steps on paper-300); a
+/// passage of more than `run.max_steps` steps is now refused before it starts, naming the
+/// key, the count and the limit.
+#[test]
+fn issue14_a_passage_of_millions_of_steps_ran_for_hours() {
+    let limit = "run.max_steps = 50000";
+    rejects(
+        &words("run --model nsa --theta 0.38 --set run.dt=1e-6"),
+        &["`run.dt`", "1e-6 s", limit, "8.1171e6 steps"],
+    );
+    // Without run.dt the speed sets the count: ϑ = 1e-4 takes days at the spec's step.
+    rejects(
+        &words("run --model mfm --theta 1e-4"),
+        &["`speed`", limit, "steps"],
+    );
+    rejects(
+        &words("run --model mfm --theta 0.38 --set run.max_steps=100"),
+        &["`speed`", "run.max_steps = 100", "2.0700e2 steps"],
+    );
+}
+
+/// Issue 14: a product of `--set` lists (or a long speed range over several models) was
+/// built in full and run for hours; a sweep of more cases or bridge variants than one
+/// process should take is refused with its count before any case is built.
+#[test]
+fn issue14_a_sweep_of_a_huge_case_list_ran_for_hours() {
+    let list = |values: Vec<String>| values.join(",");
+    let hangers = list((3..=40).map(|m| m.to_string()).collect());
+    let eps = list((1..=30).map(|k| format!("{}", k as f64 / 100.0)).collect());
+    let (hangers, eps) = (
+        format!("bridge.hangers={hangers}"),
+        format!("bridge.eps_f={eps}"),
+    );
+    rejects(
+        &["sweep", "--theta", "0.38", "--set", &hangers, "--set", &eps],
+        &[
+            "1140 bridge variants",
+            "3420 cases",
+            "at most 1000 variants",
+        ],
+    );
+    let long = "sweep --models mfm,sa,nsa --theta 0.01:10:0.001";
+    rejects(
+        &words(long),
+        &[
+            "1 bridge variants × 29973 passages each = 29973 cases",
+            "20000 cases",
+        ],
+    );
+    // The same for an envelope: ten trains at 9991 speeds.
+    rejects(
+        &words("envelope --trains hslm-a --kmh 100:1099:0.1"),
+        &["`--trains/--kmh`", "99910 cases", "20000 cases"],
+    );
+    // One shard of four runs a quarter of them: within the limit, so it is not refused
+    // for its count (here only the bad span stops it).
+    let (code, _, stderr) = tiedarch(&words(&format!("{long} --set bridge.span=1 --shard 1/4")));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("bridge.span") && !stderr.contains("cases"),
+        "{stderr}"
+    );
+}
+
+/// Issue 14: an unknown model in `sweep --models` was reported as `--model`.
+#[test]
+fn issue14_sweep_models_errors_named_the_run_flag() {
+    rejects(
+        &words("sweep --models mfm,spam --theta 0.38"),
+        &["`--models`", "`spam`", "one of mfm, sa, nsa, nsa-c"],
+    );
+}
+
+/// Issue 14: the key table's largest counts (99 hangers of 128 cable elements) built a
+/// model of 87 425 equations whose dead state alone ran for minutes; a model of more than
+/// 50 000 equations is now refused before anything is solved, with its size.
+#[test]
+fn issue14_the_largest_mesh_counts_ran_for_minutes() {
+    rejects(
+        &words("modal --set bridge.hangers=99 --set mesh.hanger_elements=128"),
+        &[
+            "mesh.hanger_elements",
+            "87425 equations",
+            "at most 50000 equations",
+        ],
+    );
+}

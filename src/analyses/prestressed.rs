@@ -3,12 +3,18 @@
 
 use super::responses::Probes;
 use crate::assembly::{Assembler, SparseMatrix};
-use crate::error::Result;
+use crate::error::{InputError, Result};
 use crate::model::Model;
 use crate::scenario::derived::TiedArchProperties;
 use crate::scenario::{Scenario, StructureKind};
 use crate::solvers::linear::LinearSolver;
 use crate::solvers::zero_configuration::{self, ZeroConfiguration};
+
+/// The most equations a model may have: 20 times paper-300's default mesh (2537). Its dead
+/// state and modes take 0.3 s at 5 000 equations (release, 2-core machine) and more than two
+/// minutes at the key table's largest counts (99 hangers, 64 girder, 64 rib and 64 strut
+/// elements per panel, 128 per hanger), so larger meshes are refused before anything is solved.
+pub const MAX_EQUATIONS: usize = 50_000;
 
 /// A built, prestressed bridge.
 #[derive(Debug)]
@@ -63,6 +69,22 @@ impl PrestressedBridge {
     /// equilibrium). No dynamic or incremental analysis may start from it.
     pub fn equilibrium(scenario: &Scenario) -> Result<Self> {
         let model = Model::build(scenario);
+        if model.n_equations > MAX_EQUATIONS {
+            let keys = match scenario.kind {
+                StructureKind::TiedArch => {
+                    "bridge.hangers, mesh.girder_per_panel, mesh.arch_per_panel, mesh.hanger_elements, mesh.strut_elements"
+                }
+                StructureKind::Beam => "beam.elements",
+            };
+            return Err(InputError::invalid(
+                keys,
+                format!("a model of {} equations", model.n_equations),
+                format!(
+                    "counts giving at most {MAX_EQUATIONS} equations (paper-300's default mesh has 2537)"
+                ),
+            )
+            .into());
+        }
         let assembler = Assembler::new(&model);
         let mass = assembler.mass(&model);
         let dead_load = assembler.dead_load(&model);

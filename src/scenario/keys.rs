@@ -82,7 +82,7 @@ pub const KEYS: &[KeySpec] = &[
         key: "bridge.span",
         kind: float(50.0, 600.0),
         unit: "m",
-        meaning: "span L",
+        meaning: "span L (with paper-300's other values at least about 115 m: below, the weight rule of eq. 10 leaves the arch a negative weight, refused unless overrides.arch_dead_load is given)",
         default: "300.0",
     },
     KeySpec {
@@ -427,6 +427,16 @@ pub const KEYS: &[KeySpec] = &[
         unit: "Hz",
         meaning: "the reduced model keeps every prestressed mode below this frequency that the track line reaches, the rest enter through the static correction (default: the lowest 6 f6 × 2^k, f6 the sixth mode's frequency (the one that sets the time step), at least 6.5 c/L, one level up for NSA's point terms)",
         default: "rule",
+    },
+    KeySpec {
+        key: "run.max_steps",
+        kind: KeyKind::Int {
+            min: 1,
+            max: 1_000_000,
+        },
+        unit: "-",
+        meaning: "the most time steps a passage may take: a longer one (a small run.dt, a slow speed, a long free vibration) is refused before it starts, with its count; paper-300 at ϑ = 0.38 takes 207",
+        default: "50000",
     },
     // Mesh density.
     KeySpec {

@@ -277,7 +277,17 @@ pub struct Run {
     /// Modal superposition: the modes below this frequency, Hz (None: the default cut-off).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modal_cutoff_hz: Option<f64>,
+    /// The most time steps a passage may take; a longer one is refused before it starts
+    /// ([`crate::solvers::transient::Schedule::new`]).
+    pub max_steps: usize,
 }
+
+/// The default of `run.max_steps`: 50 000 steps, 240 times paper-300's passage at
+/// ϑ = 0.38 (207 steps) and 32 times its slowest curve point (ϑ = 0.02, 1 570 steps).
+/// Measured in release on paper-300 (2-core machine, one passage, NSA): 0.65 ms a step on
+/// the reduced model, 4.6 ms linearised, 11 ms nonlinear, and 34 kB of recorded history a
+/// step, so the longest passage allowed takes about 30 s, 4 min and 9 min and holds 1.7 GB.
+pub const DEFAULT_MAX_STEPS: usize = 50_000;
 
 impl Default for Run {
     fn default() -> Self {
@@ -287,6 +297,7 @@ impl Default for Run {
             free_vibration_s: None,
             method: Method::Modal,
             modal_cutoff_hz: None,
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }

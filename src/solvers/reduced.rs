@@ -1475,7 +1475,7 @@ impl ReducedTransient {
             .into());
         }
         let integrator = integrator(settings.rho_inf)?;
-        let schedule = Schedule::new(&bridge.model, &settings, rule)?;
+        let schedule = Schedule::new(&bridge, &settings, rule)?;
         let growth = reduced.growth(&settings.load, schedule.end_time);
         let d = &bridge.scenario.damping;
         let damping = reduced

@@ -201,12 +201,15 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The schedule of `settings` on `model`; a speed that is not positive is refused.
+    /// The schedule of `settings` on `bridge`; a speed that is not positive is refused, and
+    /// so is a passage of more steps than `run.max_steps` (named by what sets the count:
+    /// `run.dt` where it is given, else the speed), before anything is computed.
     pub fn new(
-        model: &crate::model::Model,
+        bridge: &PrestressedBridge,
         settings: &TransientSettings,
         rule: StepRule,
     ) -> Result<Self, InputError> {
+        let model = &bridge.model;
         let speed = settings.load.speed();
         if !(speed.is_finite() && speed > 0.0) {
             return Err(InputError::invalid(
@@ -225,6 +228,21 @@ impl Schedule {
             .unwrap_or((rule.sixth_period / 20.0).min(element / speed));
         let end_time = (model.span + settings.load.length()) / speed
             + settings.free_vibration_s.unwrap_or(rule.fundamental_period);
+        let steps = (end_time / dt).ceil();
+        let limit = bridge.scenario.run.max_steps;
+        if steps > limit as f64 {
+            let (key, value) = match settings.dt {
+                Some(dt) => ("run.dt", format!("{dt:?} s")),
+                None => ("speed", format!("{speed:?} m/s")),
+            };
+            return Err(InputError::invalid(
+                key,
+                value,
+                format!(
+                    "a passage of at most run.max_steps = {limit} time steps: this one lasts {end_time:.4e} s at dt = {dt:.4e} s, {steps:.4e} steps; raise run.dt or the speed, or run.max_steps"
+                ),
+            ));
+        }
         Ok(Self { dt, end_time })
     }
 }
@@ -516,7 +534,7 @@ impl Transient {
     ) -> Result<Self, Error> {
         let integrator = integrator(settings.rho_inf)?;
         let model = &bridge.model;
-        let schedule = Schedule::new(model, &settings, rule)?;
+        let schedule = Schedule::new(&bridge, &settings, rule)?;
         let d = &bridge.scenario.damping;
         let damping = {
             let mut c = bridge.mass.clone();
