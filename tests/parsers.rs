@@ -313,8 +313,15 @@ fn set_arg() -> impl Strategy<Value = String> {
     ]
 }
 
-/// The keys whose checks relate several keys: setting one key may be refused in their name.
-const CROSS_FIELD_KEYS: [&str; 2] = ["bridge.width_ratio", "load.eccentricity"];
+/// The keys whose checks relate several keys: setting one key may be refused in their name
+/// (the deck width, the eccentricity, and the weights of eq. 10: the arch's, named by the
+/// span, and the tie's, named by the non-structural load).
+const CROSS_FIELD_KEYS: [&str; 4] = [
+    "bridge.width_ratio",
+    "load.eccentricity",
+    "bridge.span",
+    "bridge.nonstructural_ratio",
+];
 
 proptest! {
     #![proptest_config(config(1))]

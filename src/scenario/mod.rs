@@ -446,6 +446,32 @@ impl Scenario {
                     format!("|e| at most B/2 = {:.3} m", b / 2.0),
                 ));
             }
+            // The spec's weight rules (eq. 10) subtract: a short span, a light live load or a
+            // heavy non-structural one leaves a tie or an arch of negative weight (and so of
+            // negative mass, which no analysis can use).
+            let d = derived::TiedArchProperties::from_scenario(self);
+            if !(d.tie_load.is_finite() && d.tie_load > 0.0) && self.overrides.girder_area.is_none()
+            {
+                return Err(InputError::invalid(
+                    "bridge.nonstructural_ratio",
+                    self.bridge.nonstructural_ratio,
+                    format!(
+                        "a ratio below 1 / bridge.live_dead_ratio = {1:.3}, so that the tie weighs g_tie = g^G − g_nnstr > 0 (here {0:.1} N/m), or overrides.girder_area",
+                        d.tie_load,
+                        1.0 / self.bridge.live_dead_ratio
+                    ),
+                ));
+            }
+            if !(d.arch_dead_load.is_finite() && d.arch_dead_load > 0.0) {
+                return Err(InputError::invalid(
+                    "bridge.span",
+                    self.bridge.span,
+                    format!(
+                        "a span (with bridge.live_dead_ratio, bridge.nonstructural_ratio and bridge.weight_ratio_a, _b) whose arch dead load from eq. 10, g^A = R (g_nnstr + 1.1 p) / (1 − R) − g_tie with R = {:.3}, is positive (here {:.1} N/m; a longer span, or overrides.arch_dead_load)",
+                        d.weight_ratio, d.arch_dead_load
+                    ),
+                ));
+            }
         }
         Ok(())
     }

@@ -133,47 +133,70 @@ pub fn lanczos(
             }
         }
     };
+    // Whether the basis's last vector is a fresh start (it is not coupled to the one before),
+    // and the fresh starts tried since the last new direction.
+    let (mut restarted, mut attempts) = (false, 0);
+    let mass_scale = diagonal(m).iter().fold(0.0_f64, |a, &d| a.max(d.abs()));
     loop {
         orthogonalise(&mut w, &basis, &m_basis);
         let mw = multiply(m, &w);
-        let norm = dot(&w, &mw).max(0.0).sqrt();
+        let squared = dot(&w, &mw);
+        // wᵀMw < 0 beyond round-off: M has a negative mass (no eigenproblem of a structure).
+        if squared < -1e-9 * mass_scale * dot(&w, &w) {
+            return Err(SolverError::Unstable {
+                what: "the mass matrix M".into(),
+                detail: format!(
+                    "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
+                ),
+            });
+        }
+        let norm = squared.max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        if !basis.is_empty() && norm <= 1e-12 * scale {
-            // An invariant subspace: restart with a fresh vector (the block decouples).
-            if let Some(b) = beta.last_mut() {
-                *b = 0.0;
-            }
+        // No new direction: an invariant subspace. Restart with a fresh vector (the block
+        // decouples); where no fresh vector adds one either, the basis spans every
+        // direction the operator reaches (K⁻¹M has the rank of M, fewer than n where some
+        // equations carry no mass), and its Ritz pairs are every eigenpair there is.
+        let exhausted = !basis.is_empty() && norm <= 1e-12 * scale;
+        if exhausted && attempts < 8 {
             w = op(&start_vector(m, seed));
             seed += 1;
-            if seed > 50 {
-                return Err(SolverError::Singular {
-                    what: "Lanczos".into(),
-                    detail: "no new direction".into(),
-                });
-            }
+            attempts += 1;
+            restarted = true;
             continue;
         }
-        if !basis.is_empty() {
-            beta.push(norm);
+        if basis.is_empty() && norm == 0.0 {
+            return Err(SolverError::Singular {
+                what: "Lanczos".into(),
+                detail: "the mass matrix gives no direction (M x = 0 for the start vector)".into(),
+            });
         }
-        basis.extend(w.iter().map(|x| x / norm));
-        m_basis.extend(mw.iter().map(|x| x / norm));
+        if !exhausted {
+            if !basis.is_empty() {
+                beta.push(if restarted { 0.0 } else { norm });
+            }
+            (restarted, attempts) = (false, 0);
+            basis.extend(w.iter().map(|x| x / norm));
+            m_basis.extend(mw.iter().map(|x| x / norm));
+            let j = basis.len() / n;
+            w = op(&basis[(j - 1) * n..]);
+            let a = dot(&w, &m_basis[(j - 1) * n..]);
+            alpha.push(a);
+            // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for
+            // the full reorthogonalisation is then round-off, removed in one pass.
+            let q = &basis[(j - 1) * n..];
+            w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+            if let (Some(b), true) = (beta.last(), j > 1) {
+                let previous = &basis[(j - 2) * n..(j - 1) * n];
+                w.iter_mut()
+                    .zip(previous)
+                    .for_each(|(wi, qi)| *wi -= b * qi);
+            }
+        }
         let j = basis.len() / n;
-        w = op(&basis[(j - 1) * n..]);
-        let a = dot(&w, &m_basis[(j - 1) * n..]);
-        alpha.push(a);
-        // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for the
-        // full reorthogonalisation is then round-off, removed in one pass.
-        let q = &basis[(j - 1) * n..];
-        w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
-        if let (Some(b), true) = (beta.last(), j > 1) {
-            let previous = &basis[(j - 2) * n..(j - 1) * n];
-            w.iter_mut()
-                .zip(previous)
-                .for_each(|(wi, qi)| *wi -= b * qi);
-        }
-        if j >= next_check || j == n {
-            let last_beta = {
+        if exhausted || j >= next_check || j == n {
+            let last_beta = if exhausted {
+                0.0
+            } else {
                 let mut r = w.clone();
                 orthogonalise(&mut r, &basis, &m_basis);
                 dot(&r, &multiply(m, &r)).max(0.0).sqrt()
@@ -212,7 +235,7 @@ pub fn lanczos(
                 && chosen
                     .iter()
                     .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
-            if converged || j == n {
+            if converged || exhausted || j == n {
                 let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
                 let mut vectors = Mat::<f64>::zeros(n, take);
                 matmul(
@@ -233,5 +256,47 @@ pub fn lanczos(
             }
             next_check = (j + step(j)).min(n);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+
+    fn diagonal_matrix(values: &[f64]) -> SparseMatrix {
+        let n = values.len();
+        let triplets: Vec<_> = values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Triplet::new(i, i, v))
+            .collect();
+        SparseMatrix::try_new_from_triplets(n, n, &triplets).unwrap()
+    }
+
+    /// Issue 14 (found while reading the solver fuzz's Lanczos failures, `tests/solver_fuzz.rs`):
+    /// with fewer equations carrying mass than modes asked for, the Krylov space of K⁻¹M
+    /// ran out, every restart found no new direction and Lanczos failed; it now returns
+    /// every mode there is. K = diag(1 … 6), M = diag(1, 1, 1, 0, 0, 0): ω² = 1, 2, 3.
+    #[test]
+    fn issue14_lanczos_failed_when_fewer_equations_carry_mass_than_modes_asked() {
+        let k = diagonal_matrix(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let m = diagonal_matrix(&[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+        let pairs = lowest_modes(&k, &m, 12, -1e-2).unwrap();
+        assert_eq!(pairs.values.len(), 3);
+        for (value, exact) in pairs.values.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((value - exact).abs() < 1e-9 * exact, "{:?}", pairs.values);
+        }
+    }
+
+    /// Issue 14 (the same failures): a negative mass made wᵀMw negative, read as "no new
+    /// direction" and reported as a singular matrix; it is now named as a mass matrix that
+    /// is not positive semidefinite.
+    #[test]
+    fn issue14_a_negative_mass_was_reported_as_a_singular_stiffness() {
+        let k = diagonal_matrix(&[1.0, 2.0, 3.0, 4.0]);
+        let m = diagonal_matrix(&[1.0, -1.0, 1.0, 1.0]);
+        let e = lowest_modes(&k, &m, 2, -1e-2).unwrap_err();
+        assert!(e.to_string().contains("not positive semidefinite"), "{e}");
     }
 }
