@@ -283,6 +283,24 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// Drops the results of the passage (its state, forces, histories, times), keeping the
+    /// bridge: where the current bridge cannot run the passage asked for, nothing of an
+    /// earlier passage, perhaps on an earlier bridge, is shown as its result.
+    fn drop_passage(&mut self) {
+        let empty = Self::empty();
+        self.time = empty.time;
+        self.end_time = empty.end_time;
+        self.dt = empty.dt;
+        self.strip_front = empty.strip_front;
+        self.displacement = empty.displacement;
+        self.beam_axial = empty.beam_axial;
+        self.cable_axial = empty.cable_axial;
+        self.history = empty.history;
+        self.reference = empty.reference;
+        self.hanger_daf = empty.hanger_daf;
+        self.inertial = empty.inertial;
+    }
+
     fn empty() -> Self {
         Self {
             serial: 0,
@@ -989,6 +1007,7 @@ impl Worker {
             Err(e) => {
                 self.run = None;
                 self.playing = false;
+                self.snapshot.drop_passage();
                 self.snapshot.status = RunStatus::Rejected(e.to_string());
             }
         }

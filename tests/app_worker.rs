@@ -1,0 +1,316 @@
+//! The visualiser's solver under random commands (issue 14): seeded sequences of every
+//! [`Command`] (scenario keys at and beyond their limits, new scenarios, run settings with
+//! odd speeds, every load including the user's train, play, pause, steps, reset, playback
+//! rates, compare on and off) driven at the in-frame worker ([`SolverHandle::in_frame`],
+//! the browser's driver; the native thread runs the same `Worker::round`).
+//!
+//! After every round: no panic; every number of the published snapshot is finite; and the
+//! snapshot is of one bridge: its displacement, axial forces and running hanger DAFs have
+//! that bridge's sizes, and the bridge generation never goes back, so a result of an older
+//! bridge is never shown as the current one. `WORKER_FUZZ_SEQUENCES` sets how many
+//! sequences run (default 6, for CI's debug test step).
+
+use std::time::Duration;
+use tiedarch::app::load_choice::{LoadChoice, UserTrain};
+use tiedarch::app::solver::{Budget, Command, RunSettings, RunStatus, Snapshot, SolverHandle};
+use tiedarch::loads::moving_strip::MassModel;
+use tiedarch::scenario::Scenario;
+use tiedarch::solvers::transient::Integration;
+
+#[path = "support/rng.rs"]
+mod rng;
+use rng::Rng;
+
+/// Keys the panel sets, with values at, inside and beyond their limits.
+const PARAMETERS: &[(&str, &[&str])] = &[
+    (
+        "bridge.hangers",
+        &["3", "2", "15", "99", "100", "-1", "1.5"],
+    ),
+    (
+        "bridge.span",
+        &["300.0", "115.0", "100.0", "49.9", "600.0", "1e300", "nan"],
+    ),
+    ("bridge.eps_f", &["0.01", "0.2", "0.0", "1.0"]),
+    ("mesh.girder_per_panel", &["1", "2", "0", "65"]),
+    ("mesh.hanger_elements", &["1", "4", "128", "129"]),
+    (
+        "load.lp_ratio",
+        &["0.001", "0.5", "1.0", "10.0", "0.0", "inf"],
+    ),
+    ("load.eccentricity", &["0.0", "10.0", "-10.0", "11.0"]),
+    ("run.dt", &["1e-6", "0.01", "1.0", "10.0", "0.0"]),
+    ("run.max_steps", &["1", "30", "50000", "0"]),
+    ("run.rho_inf", &["0.0", "1.0", "1.5", "-0.1"]),
+    ("spam", &["1"]),
+];
+
+const THETAS: &[f64] = &[
+    0.38,
+    1e-4,
+    0.02,
+    0.6,
+    10.0,
+    0.0,
+    -1.0,
+    1e9,
+    f64::NAN,
+    f64::INFINITY,
+];
+
+/// The user's trains: the example layout, a bad one and one axle.
+fn user_trains() -> Vec<LoadChoice> {
+    let texts = [
+        include_str!("../assets/trains/lm71-axles.toml").to_string(),
+        "[[axle]]\nposition = 0.0\nload = 1e5\n".to_string(),
+        "[[axle]]\nposition = -1.0\nload = nan\n".to_string(),
+    ];
+    texts
+        .into_iter()
+        .filter_map(|text| UserTrain { text, error: None }.parse())
+        .collect()
+}
+
+/// A random command (never `Shutdown`, sent at the end).
+fn command(r: &mut Rng, trains: &[LoadChoice]) -> Command {
+    match r.next() % 10 {
+        0 | 1 => {
+            let (key, values) = r.pick(PARAMETERS);
+            Command::SetParameter {
+                key: key.to_string(),
+                value: r.pick(values).to_string(),
+            }
+        }
+        2 => {
+            let sets: Vec<String> = vec![
+                "mesh.girder_per_panel=1".into(),
+                "mesh.arch_per_panel=2".into(),
+                "mesh.hanger_elements=2".into(),
+            ];
+            let scenario = if r.chance(0.5) {
+                Scenario::load("beam", &[])
+            } else {
+                Scenario::load("paper-300", &sets)
+            };
+            Command::LoadScenario(Box::new(scenario.expect("a built-in")))
+        }
+        3 | 4 => {
+            let model = r.pick(&[
+                MassModel::Mfm,
+                MassModel::Sa,
+                MassModel::Nsa,
+                MassModel::NsaC,
+            ]);
+            let mut loads = vec![
+                LoadChoice::Strip,
+                LoadChoice::Lm71,
+                LoadChoice::HslmA(1),
+                LoadChoice::HslmA(10),
+                LoadChoice::HslmA(0),
+                LoadChoice::HslmA(11),
+            ];
+            loads.extend_from_slice(trains);
+            Command::SetRun(RunSettings {
+                model,
+                terms: model.terms(),
+                theta: r.pick(THETAS),
+                integration: r.pick(&Integration::ALL),
+                load: r.pick(&loads),
+            })
+        }
+        5 => Command::Play,
+        6 => Command::Pause,
+        7 => Command::Step(r.pick(&[0, 1, 7, 1_000_000_000])),
+        8 => r.pick(&[
+            Command::Reset,
+            Command::SetPlaybackRate(0.25),
+            Command::SetPlaybackRate(1e9),
+            Command::SetPlaybackRate(0.0),
+            Command::SetPlaybackRate(-1.0),
+            Command::SetPlaybackRate(f64::NAN),
+        ]),
+        _ => Command::Compare(r.chance(0.5)),
+    }
+}
+
+/// The snapshot's property (module documentation); `generation` is the last one seen.
+fn check(s: &Snapshot, generation: &mut u64, context: &str) {
+    assert!(
+        s.bridge_generation >= *generation,
+        "{context}: generation {} after {}",
+        s.bridge_generation,
+        generation
+    );
+    *generation = s.bridge_generation;
+    let scalars = [
+        s.speed_mps,
+        s.speed_scale,
+        s.time,
+        s.end_time,
+        s.dt,
+        s.strip_front,
+        s.strip_length,
+        s.steps_per_second,
+        s.playback_rate,
+        s.settings.theta,
+    ];
+    let series = [&s.history, &s.reference].into_iter().flat_map(|h| {
+        [
+            &h.t,
+            &h.front,
+            &h.girder_u3_050,
+            &h.girder_u3_075,
+            &h.girder_acc_050,
+            &h.girder_acc_075,
+            &h.crown_u3,
+        ]
+    });
+    let fields = [
+        &s.displacement,
+        &s.beam_axial,
+        &s.cable_axial,
+        &s.hanger_daf,
+    ];
+    let tracks = s
+        .comparison
+        .iter()
+        .flat_map(|t| [&t.history.girder_u3_050, &t.history.t, &*t.displacement]);
+    let numbers = scalars
+        .iter()
+        .chain(series.flatten())
+        .chain(fields.iter().flat_map(|f| f.iter()))
+        .chain(tracks.flatten());
+    for x in numbers {
+        assert!(
+            x.is_finite(),
+            "{context}: a non-finite number in the snapshot ({x})"
+        );
+    }
+    for p in s.daf_curve.iter() {
+        assert!(
+            p.theta.is_finite() && p.dafs.girder_u3_050.is_none_or(f64::is_finite),
+            "{context}: a curve point {p:?}"
+        );
+    }
+    if let Some(b) = &s.bridge {
+        let m = &b.model;
+        for (what, len, expected) in [
+            ("displacement", s.displacement.len(), m.n_equations),
+            ("beam forces", s.beam_axial.len(), m.beams.len()),
+            ("cable forces", s.cable_axial.len(), m.cables.len()),
+        ] {
+            assert!(
+                len == expected || len == 0,
+                "{context}: {what} of {len} entries on a bridge of {expected}"
+            );
+        }
+        for t in s.comparison.iter() {
+            assert!(
+                t.displacement.len() == m.n_equations || t.displacement.is_empty(),
+                "{context}: a compared model's displacement of another bridge"
+            );
+        }
+    }
+}
+
+/// One sequence of `length` commands from `seed`, each followed by one to three rounds.
+fn sequence(seed: u64, length: usize) {
+    let mut r = Rng(seed);
+    let trains = user_trains();
+    let scenario = Scenario::load(
+        "paper-300",
+        &[
+            "mesh.girder_per_panel=1".into(),
+            "mesh.hanger_elements=2".into(),
+        ],
+    )
+    .expect("paper-300");
+    let budget = Budget {
+        // Rounds are bounded by their step counts, not by the clock.
+        time: Duration::from_secs(3600),
+        max_steps: 20,
+        curve_steps: 20,
+    };
+    let mut h = SolverHandle::in_frame(
+        scenario,
+        RunSettings::default(),
+        r.chance(0.5),
+        r.chance(0.5),
+        Box::new(|| {}),
+        budget,
+    );
+    let mut generation = 0;
+    for i in 0..length {
+        let c = command(&mut r, &trains);
+        let context = format!("seed {seed}, command {i} {c:?}");
+        h.send(c);
+        for _ in 0..1 + r.next() % 3 {
+            h.pump();
+            check(&h.latest(), &mut generation, &context);
+        }
+        if let RunStatus::Rejected(why) = &h.latest().status {
+            assert!(!why.is_empty(), "{context}: rejected without a reason");
+        }
+    }
+    h.send(Command::Shutdown);
+    h.pump();
+    check(
+        &h.latest(),
+        &mut generation,
+        &format!("seed {seed}, shutdown"),
+    );
+    assert!(
+        !h.send(Command::Play),
+        "seed {seed}: the stopped solver took a command"
+    );
+}
+
+#[test]
+fn random_commands_never_panic_publish_nan_or_show_an_older_bridge() {
+    let sequences = std::env::var("WORKER_FUZZ_SEQUENCES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(6);
+    for seed in 0..sequences {
+        sequence(seed, 30);
+    }
+}
+
+/// Found while writing this fuzz (reading `Worker::restart`): where the new bridge could
+/// not run the passage (here refused for its step count), the snapshot kept the previous
+/// passage's state, forces and histories, of the previous bridge, beside the new bridge:
+/// the plots showed them as its result.
+#[test]
+fn issue14_a_refused_passage_left_the_older_bridges_results_shown() {
+    let scenario = Scenario::load("beam", &[]).expect("beam");
+    let settings = RunSettings {
+        theta: 40.0,
+        ..RunSettings::default()
+    };
+    let budget = Budget {
+        time: Duration::from_secs(3600),
+        max_steps: 20,
+        curve_steps: 0,
+    };
+    let mut h = SolverHandle::in_frame(scenario, settings, false, false, Box::new(|| {}), budget);
+    h.pump();
+    h.pump();
+    h.send(Command::Step(5));
+    h.pump();
+    assert!(h.latest().history.t.len() > 1);
+    let generation = h.latest().bridge_generation;
+    for (key, value) in [("run.max_steps", "1"), ("beam.elements", "12")] {
+        h.send(Command::SetParameter {
+            key: key.into(),
+            value: value.into(),
+        });
+        h.pump();
+        let s = h.latest();
+        assert!(matches!(&s.status, RunStatus::Rejected(why) if why.contains("run.max_steps = 1")));
+        assert!(s.bridge_generation > generation);
+        assert!(
+            s.history.t.is_empty() && s.displacement.is_empty(),
+            "{key}: the older passage is still shown"
+        );
+    }
+}
