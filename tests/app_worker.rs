@@ -314,3 +314,40 @@ fn issue14_a_refused_passage_left_the_older_bridges_results_shown() {
         );
     }
 }
+
+/// Found by this fuzz (seed 1, command 5): `SetRun` with ϑ = inf was taken as it came, and
+/// every later snapshot published ϑ = inf; a speed that is no positive number is now
+/// refused with ϑ named and the settings kept.
+#[test]
+fn issue14_a_speed_of_infinity_was_published_in_the_snapshot() {
+    let scenario = Scenario::load("beam", &[]).expect("beam");
+    let budget = Budget {
+        time: Duration::from_secs(3600),
+        max_steps: 20,
+        curve_steps: 0,
+    };
+    let mut h = SolverHandle::in_frame(
+        scenario,
+        RunSettings::default(),
+        false,
+        false,
+        Box::new(|| {}),
+        budget,
+    );
+    h.pump();
+    h.pump();
+    for theta in [f64::INFINITY, f64::NAN, 0.0, -1.0] {
+        h.send(Command::SetRun(RunSettings {
+            theta,
+            ..RunSettings::default()
+        }));
+        h.pump();
+        let s = h.latest();
+        assert_eq!(s.settings.theta, RunSettings::default().theta);
+        assert!(
+            matches!(&s.status, RunStatus::Rejected(why) if why.contains("`ϑ`")),
+            "{:?}",
+            s.status
+        );
+    }
+}

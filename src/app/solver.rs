@@ -1035,6 +1035,17 @@ impl Worker {
                     Err(e) => self.snapshot.status = RunStatus::Rejected(e),
                 }
             }
+            Command::SetRun(settings) if !(settings.theta.is_finite() && settings.theta > 0.0) => {
+                // The settings stay as they were: no snapshot shows a speed that is no number.
+                self.snapshot.status = RunStatus::Rejected(
+                    crate::error::InputError::invalid(
+                        "ϑ",
+                        settings.theta,
+                        "a number greater than 0",
+                    )
+                    .to_string(),
+                );
+            }
             Command::SetRun(settings) => {
                 let new_load = settings.load != self.settings.load;
                 self.settings = settings;
