@@ -213,6 +213,32 @@ fn check(s: &Snapshot, generation: &mut u64, context: &str) {
     }
 }
 
+/// Rounds bounded by their step counts (`steps` of the passage, `curve_steps` of the
+/// curves), not by the clock.
+fn budget(steps: usize, curve_steps: usize) -> Budget {
+    Budget {
+        time: Duration::from_secs(3600),
+        max_steps: steps,
+        curve_steps,
+    }
+}
+
+/// The in-frame worker on the beam at `settings`, its bridge built, without curves.
+fn beam(settings: RunSettings) -> SolverHandle {
+    let scenario = Scenario::load("beam", &[]).expect("beam");
+    let mut h = SolverHandle::in_frame(
+        scenario,
+        settings,
+        false,
+        false,
+        Box::new(|| {}),
+        budget(20, 0),
+    );
+    h.pump();
+    h.pump();
+    h
+}
+
 /// One sequence of `length` commands from `seed`, each followed by one to three rounds.
 fn sequence(seed: u64, length: usize) {
     let mut r = Rng(seed);
@@ -225,19 +251,13 @@ fn sequence(seed: u64, length: usize) {
         ],
     )
     .expect("paper-300");
-    let budget = Budget {
-        // Rounds are bounded by their step counts, not by the clock.
-        time: Duration::from_secs(3600),
-        max_steps: 20,
-        curve_steps: 20,
-    };
     let mut h = SolverHandle::in_frame(
         scenario,
         RunSettings::default(),
         r.chance(0.5),
         r.chance(0.5),
         Box::new(|| {}),
-        budget,
+        budget(20, 20),
     );
     let mut generation = 0;
     for i in 0..length {
@@ -282,19 +302,10 @@ fn random_commands_never_panic_publish_nan_or_show_an_older_bridge() {
 /// the plots showed them as its result.
 #[test]
 fn issue14_a_refused_passage_left_the_older_bridges_results_shown() {
-    let scenario = Scenario::load("beam", &[]).expect("beam");
-    let settings = RunSettings {
+    let mut h = beam(RunSettings {
         theta: 40.0,
         ..RunSettings::default()
-    };
-    let budget = Budget {
-        time: Duration::from_secs(3600),
-        max_steps: 20,
-        curve_steps: 0,
-    };
-    let mut h = SolverHandle::in_frame(scenario, settings, false, false, Box::new(|| {}), budget);
-    h.pump();
-    h.pump();
+    });
     h.send(Command::Step(5));
     h.pump();
     assert!(h.latest().history.t.len() > 1);
@@ -320,22 +331,7 @@ fn issue14_a_refused_passage_left_the_older_bridges_results_shown() {
 /// refused with ϑ named and the settings kept.
 #[test]
 fn issue14_a_speed_of_infinity_was_published_in_the_snapshot() {
-    let scenario = Scenario::load("beam", &[]).expect("beam");
-    let budget = Budget {
-        time: Duration::from_secs(3600),
-        max_steps: 20,
-        curve_steps: 0,
-    };
-    let mut h = SolverHandle::in_frame(
-        scenario,
-        RunSettings::default(),
-        false,
-        false,
-        Box::new(|| {}),
-        budget,
-    );
-    h.pump();
-    h.pump();
+    let mut h = beam(RunSettings::default());
     for theta in [f64::INFINITY, f64::NAN, 0.0, -1.0] {
         h.send(Command::SetRun(RunSettings {
             theta,
