@@ -297,6 +297,24 @@ impl Snapshot {
         self.stability_limit_theta.filter(|_| whole_span)
     }
 
+    /// Drops the results of the passage (its state, forces, histories, times), keeping the
+    /// bridge: where the current bridge cannot run the passage asked for, nothing of an
+    /// earlier passage, perhaps on an earlier bridge, is shown as its result.
+    fn drop_passage(&mut self) {
+        let empty = Self::empty();
+        self.time = empty.time;
+        self.end_time = empty.end_time;
+        self.dt = empty.dt;
+        self.strip_front = empty.strip_front;
+        self.displacement = empty.displacement;
+        self.beam_axial = empty.beam_axial;
+        self.cable_axial = empty.cable_axial;
+        self.history = empty.history;
+        self.reference = empty.reference;
+        self.hanger_daf = empty.hanger_daf;
+        self.inertial = empty.inertial;
+    }
+
     /// The snapshot before the first bridge.
     pub(crate) fn empty() -> Self {
         Self {
@@ -1008,6 +1026,7 @@ impl Worker {
             Err(e) => {
                 self.run = None;
                 self.playing = false;
+                self.snapshot.drop_passage();
                 self.snapshot.status = RunStatus::Rejected(e.to_string());
             }
         }
@@ -1034,6 +1053,17 @@ impl Worker {
                     }
                     Err(e) => self.snapshot.status = RunStatus::Rejected(e),
                 }
+            }
+            Command::SetRun(settings) if !(settings.theta.is_finite() && settings.theta > 0.0) => {
+                // The settings stay as they were: no snapshot shows a speed that is no number.
+                self.snapshot.status = RunStatus::Rejected(
+                    crate::error::InputError::invalid(
+                        "ϑ",
+                        settings.theta,
+                        "a number greater than 0",
+                    )
+                    .to_string(),
+                );
             }
             Command::SetRun(settings) => {
                 let new_load = settings.load != self.settings.load;

@@ -277,7 +277,17 @@ pub struct Run {
     /// Modal superposition: the modes below this frequency, Hz (None: the default cut-off).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modal_cutoff_hz: Option<f64>,
+    /// The most time steps a passage may take; a longer one is refused before it starts
+    /// ([`crate::solvers::transient::Schedule::new`]).
+    pub max_steps: usize,
 }
+
+/// The default of `run.max_steps`: 50 000 steps, 240 times paper-300's passage at
+/// ϑ = 0.38 (207 steps) and 32 times its slowest curve point (ϑ = 0.02, 1 570 steps).
+/// Measured in release on paper-300 (2-core machine, one passage, NSA): 0.65 ms a step on
+/// the reduced model, 4.6 ms linearised, 11 ms nonlinear, and 34 kB of recorded history a
+/// step, so the longest passage allowed takes about 30 s, 4 min and 9 min and holds 1.7 GB.
+pub const DEFAULT_MAX_STEPS: usize = 50_000;
 
 impl Default for Run {
     fn default() -> Self {
@@ -287,6 +297,7 @@ impl Default for Run {
             free_vibration_s: None,
             method: Method::Modal,
             modal_cutoff_hz: None,
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -433,6 +444,32 @@ impl Scenario {
                     "load.eccentricity",
                     self.load.eccentricity,
                     format!("|e| at most B/2 = {:.3} m", b / 2.0),
+                ));
+            }
+            // The spec's weight rules (eq. 10) subtract: a short span, a light live load or a
+            // heavy non-structural one leaves a tie or an arch of negative weight (and so of
+            // negative mass, which no analysis can use).
+            let d = derived::TiedArchProperties::from_scenario(self);
+            if !(d.tie_load.is_finite() && d.tie_load > 0.0) && self.overrides.girder_area.is_none()
+            {
+                return Err(InputError::invalid(
+                    "bridge.nonstructural_ratio",
+                    self.bridge.nonstructural_ratio,
+                    format!(
+                        "a ratio below 1 / bridge.live_dead_ratio = {1:.3}, so that the tie weighs g_tie = g^G − g_nnstr > 0 (here {0:.1} N/m), or overrides.girder_area",
+                        d.tie_load,
+                        1.0 / self.bridge.live_dead_ratio
+                    ),
+                ));
+            }
+            if !(d.arch_dead_load.is_finite() && d.arch_dead_load > 0.0) {
+                return Err(InputError::invalid(
+                    "bridge.span",
+                    self.bridge.span,
+                    format!(
+                        "a span (with bridge.live_dead_ratio, bridge.nonstructural_ratio and bridge.weight_ratio_a, _b) whose arch dead load from eq. 10, g^A = R (g_nnstr + 1.1 p) / (1 − R) − g_tie with R = {:.3}, is positive (here {:.1} N/m; a longer span, or overrides.arch_dead_load)",
+                        d.weight_ratio, d.arch_dead_load
+                    ),
                 ));
             }
         }

@@ -111,9 +111,6 @@ pub fn lanczos(
     let fresh = |seed: u64| op(&start_vector(m, seed));
     let mut w = fresh(0);
     let mut seed = 1;
-    // Set where no fresh start reaches a new direction of the subspace: the run has all of
-    // it.
-    let mut exhausted = false;
     let step = |j: usize| match wanted {
         Wanted::Count(count) => count.max(10),
         // How many modes lie below the limit is not known: checks a quarter apart.
@@ -156,38 +153,49 @@ pub fn lanczos(
             }
         }
     };
-    // Set where the next basis vector starts a new block (a fresh start after an invariant
-    // subspace): it is coupled to the one before by β = 0.
-    let mut restarted = false;
+    // Whether the basis's last vector is a fresh start (it is not coupled to the one before),
+    // and the fresh starts tried since the last new direction.
+    let (mut restarted, mut attempts) = (false, 0);
+    let mass_scale = diagonal(m).iter().fold(0.0_f64, |a, &d| a.max(d.abs()));
     loop {
         orthogonalise(&mut w, &basis, &m_basis);
         let mw = multiply(m, &w);
-        let norm = dot(&w, &mw).max(0.0).sqrt();
+        let squared = dot(&w, &mw);
+        // wᵀMw < 0 beyond round-off: M has a negative mass (no eigenproblem of a structure).
+        if squared < -1e-9 * mass_scale * dot(&w, &w) {
+            return Err(SolverError::Unstable {
+                what: "the mass matrix M".into(),
+                detail: format!(
+                    "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
+                ),
+            });
+        }
+        let norm = squared.max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        if !exhausted && !basis.is_empty() && norm <= 1e-12 * scale {
-            // An invariant subspace: restart with a fresh vector (the block decouples),
-            // or, where fresh starts give nothing new in a subspace, end with all of it.
-            match subspace {
-                Subspace::Invariant(_) if seed > 2 => exhausted = true,
-                _ if seed > 50 => {
-                    return Err(SolverError::Singular {
-                        what: "Lanczos".into(),
-                        detail: "no new direction".into(),
-                    });
-                }
-                _ => {
-                    w = fresh(seed);
-                    seed += 1;
-                    restarted = true;
-                    continue;
-                }
-            }
+        // No new direction: an invariant subspace. Restart with a fresh vector (the block
+        // decouples); where no fresh vector adds one either, the basis spans every
+        // direction the operator reaches (K⁻¹M has the rank of M, fewer than n where some
+        // equations carry no mass; the subspace's dimension where one is asked for), and
+        // its Ritz pairs are every eigenpair there is.
+        let exhausted = !basis.is_empty() && norm <= 1e-12 * scale;
+        if exhausted && attempts < 8 {
+            w = fresh(seed);
+            seed += 1;
+            attempts += 1;
+            restarted = true;
+            continue;
+        }
+        if basis.is_empty() && norm == 0.0 {
+            return Err(SolverError::Singular {
+                what: "Lanczos".into(),
+                detail: "the mass matrix gives no direction (M x = 0 for the start vector)".into(),
+            });
         }
         if !exhausted {
             if !basis.is_empty() {
                 beta.push(if restarted { 0.0 } else { norm });
             }
-            restarted = false;
+            (restarted, attempts) = (false, 0);
             basis.extend(w.iter().map(|x| x / norm));
             m_basis.extend(mw.iter().map(|x| x / norm));
             let j = basis.len() / n;
@@ -244,12 +252,11 @@ pub fn lanczos(
                 Wanted::Count(count) => take == count.min(n),
                 Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
             };
-            let converged = exhausted
-                || enough
-                    && chosen
-                        .iter()
-                        .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
-            if converged || j == n {
+            let converged = enough
+                && chosen
+                    .iter()
+                    .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
+            if converged || exhausted || j == n {
                 let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
                 let mut vectors = Mat::<f64>::zeros(n, take);
                 matmul(
@@ -270,5 +277,47 @@ pub fn lanczos(
             }
             next_check = (j + step(j)).min(n);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+
+    fn diagonal_matrix(values: &[f64]) -> SparseMatrix {
+        let n = values.len();
+        let triplets: Vec<_> = values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Triplet::new(i, i, v))
+            .collect();
+        SparseMatrix::try_new_from_triplets(n, n, &triplets).unwrap()
+    }
+
+    /// Issue 14 (found while reading the solver fuzz's Lanczos failures, `tests/solver_fuzz.rs`):
+    /// with fewer equations carrying mass than modes asked for, the Krylov space of K⁻¹M
+    /// ran out, every restart found no new direction and Lanczos failed; it now returns
+    /// every mode there is. K = diag(1 … 6), M = diag(1, 1, 1, 0, 0, 0): ω² = 1, 2, 3.
+    #[test]
+    fn issue14_lanczos_failed_when_fewer_equations_carry_mass_than_modes_asked() {
+        let k = diagonal_matrix(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let m = diagonal_matrix(&[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+        let pairs = lowest_modes(&k, &m, 12, -1e-2).unwrap();
+        assert_eq!(pairs.values.len(), 3);
+        for (value, exact) in pairs.values.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((value - exact).abs() < 1e-9 * exact, "{:?}", pairs.values);
+        }
+    }
+
+    /// Issue 14 (the same failures): a negative mass made wᵀMw negative, read as "no new
+    /// direction" and reported as a singular matrix; it is now named as a mass matrix that
+    /// is not positive semidefinite.
+    #[test]
+    fn issue14_a_negative_mass_was_reported_as_a_singular_stiffness() {
+        let k = diagonal_matrix(&[1.0, 2.0, 3.0, 4.0]);
+        let m = diagonal_matrix(&[1.0, -1.0, 1.0, 1.0]);
+        let e = lowest_modes(&k, &m, 2, -1e-2).unwrap_err();
+        assert!(e.to_string().contains("not positive semidefinite"), "{e}");
     }
 }
