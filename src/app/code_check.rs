@@ -129,6 +129,9 @@ struct Job {
     cancel: Arc<AtomicBool>,
     outcome: Arc<Mutex<Option<Result<Envelope, String>>>>,
     started: Instant,
+    /// The bridge it runs on ([`Snapshot::bridge_generation`] when it was started): its
+    /// envelope is that bridge's, whatever bridge is current when it ends.
+    generation: u64,
 }
 
 /// The tab's state.
@@ -203,6 +206,7 @@ impl CodeCheck {
             cancel: Arc::new(AtomicBool::new(false)),
             outcome: Arc::new(Mutex::new(None)),
             started: Instant::now(),
+            generation: snap.bridge_generation,
         };
         let (done, cancel, outcome) = (
             Arc::clone(&job.done),
@@ -243,8 +247,8 @@ impl CodeCheck {
         }
     }
 
-    /// Takes a finished job's outcome.
-    fn poll(&mut self, generation: u64) {
+    /// Takes a finished job's outcome, tagged with the bridge it was started on.
+    fn poll(&mut self) {
         let Some(job) = &self.job else {
             return;
         };
@@ -255,7 +259,7 @@ impl CodeCheck {
         if let Some(outcome) = outcome {
             let wall = job.started.elapsed().as_secs_f64();
             match outcome {
-                Ok(e) => self.result = Some((generation, Arc::new(e), wall)),
+                Ok(e) => self.result = Some((job.generation, Arc::new(e), wall)),
                 Err(e) => self.error = Some(e),
             }
             self.job = None;
@@ -272,7 +276,7 @@ impl CodeCheck {
 
 /// The tab; `timings` shows the envelope's wall time (hidden in deterministic tests).
 pub fn code_check_ui(ui: &mut egui::Ui, check: &mut CodeCheck, snap: &Snapshot, timings: bool) {
-    check.poll(snap.bridge_generation);
+    check.poll();
     inputs_ui(ui, check, snap);
     if let Some(e) = &check.error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 110), e);
@@ -577,4 +581,45 @@ fn verdict_ui(ui: &mut egui::Ui, e: &Envelope, wall: Option<f64>) {
         e.band_hz,
         e.resolved_hz
     ));
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::analyses::sweep::Variant;
+
+    #[test]
+    fn an_envelope_of_an_older_bridge_is_never_shown_as_the_current_ones() {
+        // The envelope ends after the bridge was rebuilt (generation 1 → 2): it is the
+        // first bridge's, tagged when it was started, not when it was taken.
+        let variant = Variant::new("beam", &[]).unwrap();
+        let gravity = variant.bridge.scenario.steel.gravity;
+        let spec = EnvelopeSpec {
+            trains: vec![Train::hslm_a(1, gravity).unwrap()],
+            speeds_mps: vec![60.0],
+            line_speed_mps: 60.0,
+            model: MassModel::Mfm,
+            method: Method::Modal,
+        };
+        let envelope = envelope::run(&variant, &spec, &|| (), &|| false).unwrap();
+        let mut check = CodeCheck {
+            job: Some(Job {
+                done: Arc::new(AtomicUsize::new(1)),
+                total: 1,
+                cancel: Arc::new(AtomicBool::new(false)),
+                outcome: Arc::new(Mutex::new(Some(Ok(envelope)))),
+                started: Instant::now(),
+                generation: 1,
+            }),
+            ..CodeCheck::default()
+        };
+        let mut rebuilt = Snapshot::empty();
+        rebuilt.bridge_generation = 2;
+        check.poll();
+        assert!(!check.running());
+        assert!(check.envelope(&rebuilt).is_none());
+        let mut first = Snapshot::empty();
+        first.bridge_generation = 1;
+        assert!(check.envelope(&first).is_some());
+    }
 }
