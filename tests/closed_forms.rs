@@ -46,7 +46,9 @@ fn line(length: f64, n: usize, s: BeamSection) -> (Model, Vec<usize>) {
 #[test]
 fn simply_supported_beam_frequencies() {
     // f_n = (n² π / 2L²) sqrt(EI/μ) (e.g. Blevins, Formulas for Natural Frequency and Mode
-    // Shape, 1979, Table 8-1, pinned-pinned). The first five vertical modes within 0.5 %.
+    // Shape, 1979, Table 8-1, pinned-pinned). The first five vertical modes within 1e-4: cubic
+    // elements with consistent mass converge as h⁴ (measured: 2.6e-8 for mode 1 up to 1.6e-5
+    // for mode 5).
     let scenario = Scenario::load("beam", &[]).unwrap();
     let bridge = PrestressedBridge::new(&scenario).unwrap();
     let modes = modal::modes(&bridge, 12).unwrap();
@@ -60,8 +62,12 @@ fn simply_supported_beam_frequencies() {
     for (k, f) in vertical.iter().take(5).enumerate() {
         let n = (k + 1) as f64;
         let exact = n * n * std::f64::consts::PI / (2.0 * b.span * b.span) * (b.ei / b.mass).sqrt();
+        println!(
+            "mode {n}: {f:.6} Hz against {exact:.6} Hz ({:+.2e})",
+            f / exact - 1.0
+        );
         assert!(
-            (f / exact - 1.0).abs() < 0.005,
+            (f / exact - 1.0).abs() < 1e-4,
             "mode {n}: {f} Hz against {exact} Hz"
         );
     }
@@ -106,7 +112,8 @@ fn cantilever_tip_deflection() {
 #[test]
 fn euler_buckling_load_from_the_geometric_stiffness() {
     // Pinned-pinned column: P_cr = π² EI / L² (Euler). The tangent of the compressed,
-    // straight column must be positive definite below P_cr and indefinite above (1 %).
+    // straight column must be positive definite below P_cr and indefinite above, bracketed
+    // within ±0.1 % (ten cubic elements with the consistent geometric stiffness).
     let (l, i) = (8.0, 2e-5);
     let s = section(i);
     let pcr = std::f64::consts::PI.powi(2) * s.e * i / (l * l);
@@ -143,18 +150,19 @@ fn euler_buckling_load_from_the_geometric_stiffness() {
             .is_ok()
     };
     assert!(
-        tangent_is_positive(0.99 * pcr),
+        tangent_is_positive(0.999 * pcr),
         "stable below the Euler load"
     );
     assert!(
-        !tangent_is_positive(1.01 * pcr),
+        !tangent_is_positive(1.001 * pcr),
         "unstable above the Euler load"
     );
 }
 
 #[test]
 fn pretensioned_cable_transverse_frequencies() {
-    // A taut string: f_n = (n / 2ℓ) sqrt(T/μ) (e.g. Blevins 1979, Table 3-1). Hanger cable
+    // A taut string: f_n = (n / 2ℓ) sqrt(T/μ) (e.g. Blevins 1979, Table 3-1), within 1e-3
+    // for the first three (measured 3.1e-6, 5.0e-5, 2.5e-4: sixteen elements, error ∝ (n/16)⁴). Hanger cable
     // elements with initial stress T/A between fixed ends, one transverse plane held.
     let (l, t, mu, area) = (40.0, 1.0e6, 35.0, 4e-3);
     let n = 16;
@@ -184,8 +192,13 @@ fn pretensioned_cable_transverse_frequencies() {
     for (k, w2) in pairs.values.iter().enumerate() {
         let f = w2.sqrt() / (2.0 * std::f64::consts::PI);
         let exact = (k + 1) as f64 / (2.0 * l) * (t / mu).sqrt();
+        println!(
+            "string mode {}: {f:.6} Hz against {exact:.6} Hz ({:+.2e})",
+            k + 1,
+            f / exact - 1.0
+        );
         assert!(
-            (f / exact - 1.0).abs() < 0.01,
+            (f / exact - 1.0).abs() < 1e-3,
             "mode {}: {f} against {exact}",
             k + 1
         );
@@ -196,7 +209,9 @@ fn pretensioned_cable_transverse_frequencies() {
 fn funicular_tie_force_of_a_parabolic_tied_arch() {
     // A parabolic arch carrying a uniform deck load q through closely spaced hangers, the
     // arch weightless: the thrust, and so the tie force, is qL²/8f (e.g. Heyman, The Stone
-    // Skeleton, 1995; any structural analysis text's three-hinged parabolic arch). Within 2 %.
+    // Skeleton, 1995; any structural analysis text's three-hinged parabolic arch). Within
+    // 0.3 % (measured +0.14 %): the closed form is itself the limit of a continuous load on a
+    // rigid parabola, where the model has 59 discrete hangers and straight rib chords.
     let q = 100e3;
     let sets = [
         "bridge.hangers=59".to_string(),
@@ -224,7 +239,7 @@ fn funicular_tie_force_of_a_parabolic_tied_arch() {
         tie / thrust
     );
     assert!(
-        (tie / thrust - 1.0).abs() < 0.02,
+        (tie / thrust - 1.0).abs() < 3e-3,
         "tie force {tie} against qL²/8f = {thrust}"
     );
 }
@@ -244,10 +259,16 @@ fn static_live_increment_is_consistent_with_the_loads() {
         "{} against {exact}",
         report.live.girder_u3_050
     );
-    // and midspan moment pL²/8.
+    // and midspan moment pL²/8: the moments are recovered from the element end forces in
+    // equilibrium with the element loads, exact at the nodes (measured 1.3e-12).
     let m_exact = scenario.load.p * b.span * b.span / 8.0;
+    println!(
+        "midspan M2 {:.6e} against pL²/8 = {m_exact:.6e} ({:+.2e})",
+        report.live.girder_m2_max_nm,
+        report.live.girder_m2_max_nm / m_exact - 1.0
+    );
     assert!(
-        (report.live.girder_m2_max_nm / m_exact - 1.0).abs() < 0.005,
+        (report.live.girder_m2_max_nm / m_exact - 1.0).abs() < 1e-9,
         "{} against {m_exact}",
         report.live.girder_m2_max_nm
     );

@@ -65,7 +65,8 @@ fn largest_difference(a: &Dafs, b: &Dafs) -> f64 {
 #[test]
 fn modal_moving_force_matches_frybas_series_and_the_direct_solver() {
     // A point force crossing the undamped beam: the modal midspan DAF against Frýba's
-    // series within 1 % (the direct solver's own test) and against the direct solver.
+    // series within 8e-4 (measured ≤ 3.9e-4, as the direct solver's own test) and against
+    // the direct solver within 3e-4 (measured ≤ 1.2e-4, the cut-off's error).
     let v = beam(&[]);
     for alpha in [0.1, 0.5, 0.62, 1.0] {
         let modal = dafs(&v, MassModel::Mfm, alpha, 1e-4, Method::Modal);
@@ -74,16 +75,16 @@ fn modal_moving_force_matches_frybas_series_and_the_direct_solver() {
         let ours = modal.girder_u3_050.unwrap();
         let d = largest_difference(&direct, &modal);
         println!(
-            "alpha {alpha}: modal {ours:.4}, direct {:.4}, series {series:.4}; modal-direct up to {:.3} %",
+            "alpha {alpha}: modal {ours:.6}, direct {:.6}, series {series:.6} ({:+.2e}); modal-direct up to {d:.2e}",
             direct.girder_u3_050.unwrap(),
-            100.0 * d
+            ours / series - 1.0
         );
         assert!(
-            (ours / series - 1.0).abs() < 0.01,
+            (ours / series - 1.0).abs() < 8e-4,
             "α = {alpha}: {ours} against {series}"
         );
         assert!(
-            d < 2e-3,
+            d < 3e-4,
             "α = {alpha}: modal against direct {:.3} %",
             100.0 * d
         );
@@ -93,7 +94,8 @@ fn modal_moving_force_matches_frybas_series_and_the_direct_solver() {
 #[test]
 fn modal_agrees_with_the_direct_solver_for_every_linear_model() {
     // Strips of half and whole span, the moving-mass models included (the dense reduced
-    // step with the projected M_ns, C_ns, K_ns), at the default cut-off.
+    // step with the projected M_ns, C_ns, K_ns), at the default cut-off: every main DAF
+    // within 5e-6 (measured ≤ 1.3e-6).
     let v = beam(&["load.p=2e4"]);
     for model in [
         MassModel::Mfm,
@@ -106,13 +108,12 @@ fn modal_agrees_with_the_direct_solver_for_every_linear_model() {
             let modal = dafs(&v, model, alpha, lp, Method::Modal);
             let d = largest_difference(&direct, &modal);
             println!(
-                "{} alpha {alpha} Lp/L {lp}: direct {:?}, modal {:?}, up to {:.3} %",
+                "{} alpha {alpha} Lp/L {lp}: direct {:?}, modal {:?}, up to {d:.2e}",
                 model.name(),
                 main_dafs(&direct),
-                main_dafs(&modal),
-                100.0 * d
+                main_dafs(&modal)
             );
-            assert!(d < 2e-3, "{} α = {alpha}: {:.3} %", model.name(), 100.0 * d);
+            assert!(d < 5e-6, "{} α = {alpha}: {d:.2e}", model.name());
         }
     }
 }

@@ -59,14 +59,21 @@ fn run(v: &Variant, load: MovingLoad) -> PassageResult {
 fn moving_force_matches_frybas_series() {
     // A point force (a strip of L_p = 1e-4 L) crossing the undamped beam: the midspan DAF
     // against Frýba's modal series (Vibration of Solids and Structures under Moving Loads,
-    // 1999, ch. 1), within 1 % for α from 0.1 to 2; the maximum is 1.732 near α = 0.62.
+    // 1999, ch. 1; 20 terms, converged to 1e-5: see moving_load_reference.rs), within 8e-4
+    // for α from 0.1 to 1 (measured ≤ 3.9e-4) and 3e-3 at α = 2 (measured 1.7e-3, the
+    // fastest, whose peak comes in the free vibration after the force has left); the maximum
+    // is 1.732 near α = 0.62.
     let v = beam(&[]);
     for alpha in [0.1, 0.25, 0.5, 0.62, 1.0, 2.0] {
         let ours = midspan_daf(&v, MassModel::Mfm, alpha, 1e-4);
         let series = moving_force_midspan_daf(alpha, 0.0, 20, 1.0);
-        println!("alpha {alpha}: tiedarch {ours:.4}, series {series:.4}");
+        println!(
+            "alpha {alpha}: tiedarch {ours:.6}, series {series:.6} ({:+.2e})",
+            ours / series - 1.0
+        );
+        let tolerance = if alpha > 1.0 { 3e-3 } else { 8e-4 };
         assert!(
-            (ours / series - 1.0).abs() < 0.01,
+            (ours / series - 1.0).abs() < tolerance,
             "α = {alpha}: {ours} against {series}"
         );
     }
@@ -74,14 +81,19 @@ fn moving_force_matches_frybas_series() {
 
 #[test]
 fn moving_strip_matches_the_modal_series() {
-    // A uniform strip of length L_p: the midspan DAF against the modal series solution.
+    // A uniform strip of length L_p: the midspan DAF against the modal series solution
+    // (support/moving_load_series.rs: Frýba's series integrated over the strip), within
+    // 3e-4 (measured ≤ 1.1e-4).
     let v = beam(&[]);
     for (alpha, lp) in [(0.2, 1.0), (0.5, 1.0), (1.0, 1.0), (0.5, 0.5)] {
         let ours = midspan_daf(&v, MassModel::Mfm, alpha, lp);
         let series = moving_strip_midspan_daf(alpha, 0.0, lp, 20, 1.0);
-        println!("alpha {alpha}, Lp/L {lp}: tiedarch {ours:.4}, series {series:.4}");
+        println!(
+            "alpha {alpha}, Lp/L {lp}: tiedarch {ours:.6}, series {series:.6} ({:+.2e})",
+            ours / series - 1.0
+        );
         assert!(
-            (ours / series - 1.0).abs() < 0.01,
+            (ours / series - 1.0).abs() < 3e-4,
             "α = {alpha}, Lp/L = {lp}: {ours} against {series}"
         );
     }
@@ -90,7 +102,8 @@ fn moving_strip_matches_the_modal_series() {
 #[test]
 fn consistent_moving_mass_tends_to_the_point_mass_and_the_papers_nsa_does_not() {
     // A mass of 0.1 μL: the classic moving point mass (an axle with −m(g + D²w/Dt²))
-    // against strips of shrinking length carrying the same mass.
+    // against strips of shrinking length carrying the same mass: at L_p/L = 0.002 within
+    // 1e-4 (measured 3.3e-5).
     let v = beam(&[]);
     let b = &v.bridge.scenario.beam;
     let g = v.bridge.scenario.steel.gravity;
@@ -131,10 +144,11 @@ fn consistent_moving_mass_tends_to_the_point_mass_and_the_papers_nsa_does_not() 
     let (consistent, paper) = (strip(MassModel::NsaC, 0.002), strip(MassModel::Nsa, 0.002));
     let coarse = strip(MassModel::NsaC, 0.05);
     println!(
-        "point mass {point:.4}; NSA-C strip {consistent:.4} (Lp/L = 0.05: {coarse:.4}); paper's NSA strip {paper:.4}"
+        "point mass {point:.6}; NSA-C strip {consistent:.6} ({:+.2e}; Lp/L = 0.05: {coarse:.6}); paper's NSA strip {paper:.6}",
+        consistent / point - 1.0
     );
     assert!(
-        (consistent / point - 1.0).abs() < 0.005,
+        (consistent / point - 1.0).abs() < 1e-4,
         "NSA-C {consistent} against the point mass {point}"
     );
     assert!(

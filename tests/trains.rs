@@ -148,33 +148,35 @@ fn lm71_has_its_axles_and_distributed_part() {
 
 #[test]
 fn dynamic_factors_match_hand_values_and_clamps() {
-    // (LΦ, Φ2, Φ3) by hand: 1.44/(√LΦ − 0.2) + 0.82 and 2.16/(√LΦ − 0.2) + 0.73.
+    // (LΦ, Φ2, Φ3) of EN 1991-2 §6.4.5.2 (eq. 6.4 and 6.5), worked by hand to six decimals
+    // (√LΦ a whole number, so each is a plain fraction), with the clamps 1.00 ≤ Φ2 ≤ 1.67 and
+    // 1.00 ≤ Φ3 ≤ 2.00.
     for (l, p2, p3) in [
-        (4.0, 1.62, 1.93),
-        (9.0, 1.44 / 2.8 + 0.82, 2.16 / 2.8 + 0.73),
-        (25.0, 1.44 / 4.8 + 0.82, 2.16 / 4.8 + 0.73),
+        (4.0, 1.620000, 1.930000),
+        (9.0, 1.334286, 1.501429),
+        (16.0, 1.198947, 1.298421),
+        (25.0, 1.120000, 1.180000),
         (1.0, 1.67, 2.00),   // 2.62 and 3.43 clamped
         (100.0, 1.00, 1.00), // 0.967 and 0.950 clamped
         (0.01, 1.67, 2.00),  // √LΦ < 0.2
     ] {
-        assert!((bridge_code::phi2(l) - p2).abs() < 1e-12, "Φ2({l})");
-        assert!((bridge_code::phi3(l) - p3).abs() < 1e-12, "Φ3({l})");
+        assert!((bridge_code::phi2(l) - p2).abs() < 5e-7, "Φ2({l})");
+        assert!((bridge_code::phi3(l) - p3).abs() < 5e-7, "Φ3({l})");
     }
     // A design report's Φ3 at LΦ = 35 m.
     assert!((bridge_code::phi3(35.0) - 1.1079).abs() < 5e-5);
-    // Annex C at v = 50 m/s, LΦ = 20 m, n0 = 5 Hz: K = 0.25, φ' = 0.25/0.75390625,
-    // φ'' = (56 e^-4 + 12.5 e^-1)/100.
+    // EN 1991-2 Annex C (eq. C.2 to C.4) at v = 50 m/s, LΦ = 20 m, n0 = 5 Hz, worked by hand:
+    // K = v/(2 LΦ n0) = 0.25, φ' = K/(1 − K + K⁴) = 0.331606, φ'' = (56 e⁻⁴ + 50 × 0.25 e⁻¹)/100
+    // = 0.056242; 1 + φ' + φ''/2 = 1.359727 (careful maintenance), 1 + φ' + φ'' = 1.387848.
     let r = bridge_code::real_train(50.0, 20.0, 5.0);
-    let phi_1 = 0.25 / (0.75 + 0.25f64.powi(4));
-    let phi_2 = (56.0 * (-4.0f64).exp() + 12.5 * (-1.0f64).exp()) / 100.0;
     assert!((r.k - 0.25).abs() < 1e-12);
-    assert!((r.phi_1 - phi_1).abs() < 1e-12 && (r.phi_2 - phi_2).abs() < 1e-12);
-    assert!((r.careful - (1.0 + phi_1 + 0.5 * phi_2)).abs() < 1e-12);
-    assert!((r.standard - (1.0 + phi_1 + phi_2)).abs() < 1e-12);
+    assert!((r.phi_1 - 0.331606).abs() < 5e-7 && (r.phi_2 - 0.056242).abs() < 5e-7);
+    assert!((r.careful - 1.359727).abs() < 5e-7);
+    assert!((r.standard - 1.387848).abs() < 5e-7);
     // K ≥ 0.76: φ' = 1.325; below 22 m/s φ'' scales with v/22; φ'' ≥ 0.
     assert_eq!(bridge_code::real_train(100.0, 20.0, 2.0).phi_1, 1.325);
     let slow = bridge_code::real_train(11.0, 20.0, 5.0);
-    assert!((slow.phi_2 - 0.5 * phi_2).abs() < 1e-12);
+    assert!((slow.phi_2 - 0.028121).abs() < 5e-7);
     assert_eq!(bridge_code::real_train(50.0, 30.0, 1.0).phi_2, 0.0);
     // Determinant lengths: girder L, arch L/2, hangers 4 Δ.
     assert_eq!(Member::Girder.determinant_length(300.0, 18.75), 300.0);

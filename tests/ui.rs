@@ -7,14 +7,17 @@ use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use std::time::Duration;
+use tiedarch::analyses::passage;
+use tiedarch::analyses::sweep::{self, Case, Speed, Variant};
 use tiedarch::app::code_check::EnvelopeInputs;
 use tiedarch::app::load_choice::LoadChoice;
 use tiedarch::app::model_choice::MassModel;
-use tiedarch::app::solver::{Command, RunSettings, RunStatus};
+use tiedarch::app::solver::{Command, RunSettings, RunStatus, Snapshot};
 use tiedarch::app::{AppOptions, PlotTab, TiedArchApp};
 use tiedarch::loads::trains::Train;
 use tiedarch::render::camera::ViewPreset;
 use tiedarch::scenario::Scenario;
+use tiedarch::solvers::transient::{Integration, TransientSettings};
 
 const WAIT: Duration = Duration::from_secs(120);
 
@@ -114,6 +117,32 @@ fn the_daf_curves_fill_in_the_background_up_to_the_stability_limit() {
             .iter()
             .all(|p| p.midspan().is_finite() && p.midspan() > 0.9)
     );
+    // What the curves show is what the core computes for the same case (`sweep::run_case`,
+    // as `tiedarch sweep` runs it): two points, the moving force and the consistent mass.
+    let v = Variant::new("paper-300", &[]).expect("paper-300");
+    let scale = v.bridge.properties.as_ref().expect("paper-300").speed_scale;
+    for model in [MassModel::Mfm, MassModel::NsaC] {
+        let point = snap
+            .daf_curve
+            .iter()
+            .filter(|p| p.model == model)
+            .min_by(|a, b| (a.theta - 0.38).abs().total_cmp(&(b.theta - 0.38).abs()))
+            .expect("a point");
+        let case = Case {
+            model,
+            speed: Speed::MetresPerSecond(point.theta * scale),
+            lp_ratio: None,
+            integration: Integration::Reduced,
+        };
+        let (row, _) = sweep::run_case(&v, &case, &|| false).expect("the core's case");
+        let core = row.daf.girder_u3_050.expect("a midspan DAF");
+        println!(
+            "{model:?} at ϑ = {}: app {}, core {core}",
+            point.theta,
+            point.midspan()
+        );
+        assert!((point.midspan() / core - 1.0).abs() < 1e-9, "{model:?}");
+    }
     h.run_steps(3);
     h.get_by_label_contains("past the stability limit (whole span loaded)");
     h.snapshot("daf_curve");
@@ -322,8 +351,7 @@ fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     step_to(&mut h, end + 1.0);
     let snap = h.state().solver.latest();
     assert_eq!(snap.status, RunStatus::Finished);
-    let point = snap.daf_curve.first().cloned().expect("a DAF point");
-    assert!(point.midspan() > 0.9 && point.midspan() < 2.0, "{point:?}");
+    assert_core_agrees(&snap);
     h.state_mut().view.tab = PlotTab::DafCurve;
     h.run_steps(3);
     // The markers of the train's resonances are named, and the sweep is in km/h.
@@ -331,6 +359,36 @@ fn picking_a_train_runs_its_axles_and_marks_its_resonances() {
     h.get_by_label_contains("100 … 420 km/h, HSLM-A3");
     h.get_by_label_contains("Φ2 = ");
     h.snapshot("daf_curve_hslm_a3");
+}
+
+/// The midspan DAF of the app's finished passage `snap` against the same train's passage
+/// run headless by the core (`passage::run`, as `tiedarch run` does): the app records
+/// every step and computes its DAF from its own history, so the two must agree to
+/// round-off, where a physical range (0.9 … 2) could not tell a wrong curve from a right one.
+fn assert_core_agrees(snap: &Snapshot) {
+    let v = Variant::new("paper-300", &[]).expect("paper-300");
+    let settings = &snap.settings;
+    let train = settings.load.train(&v.bridge).unwrap().expect("a train");
+    let mut ts = TransientSettings::train(
+        &v.bridge,
+        &train,
+        settings.terms,
+        snap.speed_mps,
+        settings.integration.linearised(),
+    );
+    ts.method = settings.integration.method();
+    let core = passage::run(std::sync::Arc::clone(&v.bridge), &v.facts, ts, &|| false)
+        .expect("the core's passage")
+        .dafs
+        .expect("its DAFs")
+        .girder_u3_050
+        .expect("a midspan DAF");
+    let app = snap.daf_curve.first().expect("a DAF point").midspan();
+    println!("midspan DAF: app {app:.9}, core {core:.9}");
+    assert!(
+        (app / core - 1.0).abs() < 1e-9,
+        "app {app} against core {core}"
+    );
 }
 
 /// Presses "run this train" once the frames after a change of its text are drawn.
@@ -376,11 +434,7 @@ fn a_train_of_the_users_runs_from_its_toml_and_a_bad_one_is_refused_naming_the_f
     step_to(&mut h, snap.end_time + 1.0);
     let snap = h.state().solver.latest();
     assert_eq!(snap.status, RunStatus::Finished);
-    let point = snap.daf_curve.first().cloned().expect("a DAF point");
-    assert!(
-        point.midspan().is_finite() && point.midspan() > 0.9,
-        "{point:?}"
-    );
+    assert_core_agrees(&snap);
 }
 
 #[test]
