@@ -115,6 +115,14 @@ pub enum SolverError {
         /// What happened and its likely cause.
         cause: String,
     },
+    /// A transient run stopped from outside (a cancelled sweep, a new bridge) before its end.
+    #[error("cancelled at t = {time:.3} s (step {step})")]
+    Cancelled {
+        /// Time reached, s.
+        time: f64,
+        /// Step index.
+        step: usize,
+    },
     /// A continuation (load stepping) that could not reach the whole load.
     #[error(
         "{what}: load stepping stopped at load factor {reached:.4} of 1 (an increment of {increment:.2e} failed: {cause})"

@@ -170,14 +170,17 @@ fn dynamic_factors_match_hand_values_and_clamps() {
     // = 0.056242; 1 + φ' + φ''/2 = 1.359727 (careful maintenance), 1 + φ' + φ'' = 1.387848.
     let r = bridge_code::real_train(50.0, 20.0, 5.0);
     assert!((r.k - 0.25).abs() < 1e-12);
-    assert!((r.phi_1 - 0.331606).abs() < 5e-7 && (r.phi_2 - 0.056242).abs() < 5e-7);
+    assert!((r.phi_prime - 0.331606).abs() < 5e-7 && (r.phi_double_prime - 0.056242).abs() < 5e-7);
     assert!((r.careful - 1.359727).abs() < 5e-7);
     assert!((r.standard - 1.387848).abs() < 5e-7);
     // K ≥ 0.76: φ' = 1.325; below 22 m/s φ'' scales with v/22; φ'' ≥ 0.
-    assert_eq!(bridge_code::real_train(100.0, 20.0, 2.0).phi_1, 1.325);
+    assert_eq!(bridge_code::real_train(100.0, 20.0, 2.0).phi_prime, 1.325);
     let slow = bridge_code::real_train(11.0, 20.0, 5.0);
-    assert!((slow.phi_2 - 0.028121).abs() < 5e-7);
-    assert_eq!(bridge_code::real_train(50.0, 30.0, 1.0).phi_2, 0.0);
+    assert!((slow.phi_double_prime - 0.028121).abs() < 5e-7);
+    assert_eq!(
+        bridge_code::real_train(50.0, 30.0, 1.0).phi_double_prime,
+        0.0
+    );
     // Determinant lengths: girder L, arch L/2, hangers 4 Δ.
     assert_eq!(Member::Girder.determinant_length(300.0, 18.75), 300.0);
     assert_eq!(Member::Arch.determinant_length(300.0, 18.75), 150.0);

@@ -70,10 +70,10 @@ fn clamp_factor(a: f64, b: f64, max: f64, l_phi: f64) -> f64 {
 pub struct RealTrain {
     /// K = v / (2 LΦ n0).
     pub k: f64,
-    /// φ'.
-    pub phi_1: f64,
-    /// φ''.
-    pub phi_2: f64,
+    /// φ′ (eq. C.3).
+    pub phi_prime: f64,
+    /// φ″ (eq. C.4).
+    pub phi_double_prime: f64,
     /// 1 + φ' + ½φ'' (carefully maintained track).
     pub careful: f64,
     /// 1 + φ' + φ'' (standard maintenance).
@@ -84,22 +84,22 @@ pub struct RealTrain {
 /// `l_phi` m whose first natural frequency is `n0` Hz (module documentation).
 pub fn real_train(speed: f64, l_phi: f64, n0: f64) -> RealTrain {
     let k = speed / (2.0 * l_phi * n0);
-    let phi_1 = if k < 0.76 {
+    let phi_prime = if k < 0.76 {
         k / (1.0 - k + k.powi(4))
     } else {
         1.325
     };
     let alpha = if speed <= 22.0 { speed / 22.0 } else { 1.0 };
-    let phi_2 = (alpha / 100.0
+    let phi_double_prime = (alpha / 100.0
         * (56.0 * (-(l_phi / 10.0).powi(2)).exp()
             + 50.0 * (l_phi * n0 / 80.0 - 1.0) * (-(l_phi / 20.0).powi(2)).exp()))
     .max(0.0);
     RealTrain {
         k,
-        phi_1,
-        phi_2,
-        careful: 1.0 + phi_1 + 0.5 * phi_2,
-        standard: 1.0 + phi_1 + phi_2,
+        phi_prime,
+        phi_double_prime,
+        careful: 1.0 + phi_prime + 0.5 * phi_double_prime,
+        standard: 1.0 + phi_prime + phi_double_prime,
     }
 }
 

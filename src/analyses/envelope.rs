@@ -566,7 +566,7 @@ fn checks(points: &[Point], members: &[MemberCode]) -> Vec<Check> {
         if code <= 0.0 {
             continue;
         }
-        let factor = 1.0 + 0.5 * m.real_train.phi_2;
+        let factor = 1.0 + 0.5 * m.real_train.phi_double_prime;
         out.extend(worst(
             format!(
                 "{} (1 + φ''/2)·dynamic / (Φ2 = {:.3})·LM71",

@@ -252,10 +252,9 @@ pub fn step_to_end(
     loop {
         if cancel() {
             let record = transient.progress().record;
-            return Err(SolverError::Diverged {
+            return Err(SolverError::Cancelled {
                 time: record.time,
                 step: record.steps,
-                cause: "cancelled".into(),
             }
             .into());
         }
