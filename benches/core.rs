@@ -5,13 +5,13 @@ use std::hint::black_box;
 use std::sync::Arc;
 use tiedarch::analyses::modal;
 use tiedarch::analyses::passage::{self, ModalFacts};
-use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::assembly::Assembler;
+use tiedarch::bridge::prestressed::PrestressedBridge;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::loads::trains::Train;
 use tiedarch::model::Model;
+use tiedarch::numerics::linear::LinearSolver;
 use tiedarch::scenario::{Method, Scenario};
-use tiedarch::solvers::linear::LinearSolver;
 use tiedarch::solvers::reduced::{self, ReducedModel};
 use tiedarch::solvers::transient::{Recording, Transient, TransientSettings};
 

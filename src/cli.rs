@@ -7,10 +7,10 @@ use serde::Serialize;
 use std::process::ExitCode;
 use tiedarch::analyses::envelope;
 use tiedarch::analyses::modal::{self, Mode};
-use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
 use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
 use tiedarch::atomic_file::write_atomically;
+use tiedarch::bridge::prestressed::PrestressedBridge;
 use tiedarch::error::{Error, InputError};
 use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::moving_strip::MassModel;
@@ -1454,10 +1454,10 @@ fn print_rows(rows: &[Row]) {
 
 fn write_history(
     path: &std::path::Path,
-    history: &[tiedarch::analyses::responses::Sample],
-    reference: &[tiedarch::analyses::responses::Sample],
+    history: &[tiedarch::bridge::responses::Sample],
+    reference: &[tiedarch::bridge::responses::Sample],
 ) -> Result<(), Error> {
-    let text = tiedarch::analyses::responses::history_csv(history, reference);
+    let text = tiedarch::bridge::responses::history_csv(history, reference);
     write_atomically(path, text).map_err(|e| {
         InputError::invalid(
             "--history",

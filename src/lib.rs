@@ -7,11 +7,13 @@ pub mod analyses;
 pub mod assembly;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod atomic_file;
+pub mod bridge;
 pub mod elements;
 pub mod error;
 pub mod fonts;
 pub mod loads;
 pub mod model;
+pub mod numerics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod paper;
 pub mod scenario;

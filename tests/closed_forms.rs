@@ -2,16 +2,16 @@
 
 use nalgebra::Vector3;
 use tiedarch::analyses::modal::{self, ModeClass};
-use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live::{self, element_near};
 use tiedarch::assembly::Assembler;
+use tiedarch::bridge::prestressed::PrestressedBridge;
 use tiedarch::elements::cable::CableSection;
 use tiedarch::model::{Member, Model, NodeKind};
+use tiedarch::numerics::eigen;
+use tiedarch::numerics::linear::LinearSolver;
+use tiedarch::numerics::static_newton;
 use tiedarch::scenario::Scenario;
 use tiedarch::scenario::derived::BeamSection;
-use tiedarch::solvers::eigen;
-use tiedarch::solvers::linear::LinearSolver;
-use tiedarch::solvers::static_newton;
 
 fn section(i: f64) -> BeamSection {
     BeamSection {

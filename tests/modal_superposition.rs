@@ -8,15 +8,14 @@ mod moving_load_series;
 use moving_load_series::moving_force_midspan_daf;
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
-use tiedarch::analyses::modal;
 use tiedarch::analyses::passage;
-use tiedarch::analyses::responses::Sample;
 use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::bridge::responses::Sample;
 use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::model::symmetry::Mirror;
+use tiedarch::numerics::eigen;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::eigen;
 use tiedarch::solvers::reduced::{RECOVERY_BLOCK, ReducedModel, ReducedTransient};
 use tiedarch::solvers::transient::{Integration, Recording, StepOutcome, TransientSettings};
 
@@ -123,7 +122,7 @@ fn symmetric_modes(v: &Variant) -> Vec<f64> {
     let bridge = &v.bridge;
     let mirror = Mirror::of(&bridge.model).expect("the beam is mirror-symmetric");
     let n = bridge.model.n_equations;
-    let all = eigen::lowest_modes(bridge.tangent(), &bridge.mass, n, modal::SHIFT).unwrap();
+    let all = eigen::lowest_modes(bridge.tangent(), &bridge.mass, n, eigen::SHIFT).unwrap();
     assert_eq!(all.values.len(), n);
     all.values
         .iter()

@@ -14,8 +14,8 @@ use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
+use tiedarch::numerics::linear::multiply;
 use tiedarch::scenario::Method;
-use tiedarch::solvers::linear::multiply;
 use tiedarch::solvers::transient::{
     Integration, Recording, StepOutcome, Transient, TransientSettings,
 };

@@ -2,8 +2,8 @@
 //! modes against the spec's independent model, and mesh convergence.
 
 use tiedarch::analyses::modal::{self, ModeClass};
-use tiedarch::analyses::prestressed::PrestressedBridge;
 use tiedarch::analyses::static_live;
+use tiedarch::bridge::prestressed::PrestressedBridge;
 use tiedarch::scenario::Scenario;
 use tiedarch::scenario::derived::TiedArchProperties;
 

@@ -377,7 +377,7 @@ fn both_hanger_measures_are_what_they_are_named() {
     assert_eq!(d.hanger_n_per_hanger_max, Some(largest(&dist.hanger_n)));
     assert_eq!(d.hanger_dn_per_hanger_max, Some(largest(&dist.hanger_dn)));
     let dead = &v.bridge.dead.hanger_forces;
-    let peak = |samples: &[tiedarch::analyses::responses::Sample], offset: bool| {
+    let peak = |samples: &[tiedarch::bridge::responses::Sample], offset: bool| {
         samples
             .iter()
             .flat_map(|s| s.hanger_n.iter().zip(dead))

@@ -3,12 +3,13 @@
 //! equilibria (a hanger in compression), which must be refused, not integrated.
 
 use tiedarch::analyses::modal;
-use tiedarch::analyses::prestressed::PrestressedBridge;
+use tiedarch::bridge::prestressed::PrestressedBridge;
+use tiedarch::bridge::zero_configuration;
 use tiedarch::error::{Error, SolverError};
+use tiedarch::numerics::eigen;
+use tiedarch::numerics::linear::LinearSolver;
+use tiedarch::numerics::static_newton::norm;
 use tiedarch::scenario::Scenario;
-use tiedarch::solvers::linear::LinearSolver;
-use tiedarch::solvers::static_newton::norm;
-use tiedarch::solvers::{eigen, zero_configuration};
 
 fn sets(items: &[&str]) -> Vec<String> {
     items.iter().map(|s| s.to_string()).collect()

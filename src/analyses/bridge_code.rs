@@ -36,7 +36,7 @@
 //!   j = 1, L/D = 0.5, 1.5, 2.5, …, where the resonant build-up is cancelled (derivation in
 //!   the README; checked on the beam in `tests/trains.rs`).
 
-use super::prestressed::PrestressedBridge;
+use crate::bridge::prestressed::PrestressedBridge;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use serde::Serialize;

@@ -1,95 +1,13 @@
-//! The quasi-static reference and the dynamic amplification factors (paper eq. 9; spec
-//! "Dynamic amplification factors"):
+//! The dynamic amplification factors over the quasi-static reference
+//! ([`crate::solvers::transient::quasi_static`]) (paper eq. 9; spec "Dynamic amplification
+//! factors"):
 //! Φ^X = max over the observation period |X_dyn(t)| / max over load positions |X_st|,
 //! X the live part of a response and X_st its value with the same strip, without inertia,
 //! at each position of its passage.
 
-use super::prestressed::PrestressedBridge;
-use super::responses::{self, Sample};
-use crate::error::SolverError;
-use crate::loads::MovingLoad;
-use crate::solvers::linear::{Factorization, LinearSolver};
-use crate::solvers::static_newton::norm;
-use crate::solvers::transient::weight_vector;
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses::{self, Sample};
 use serde::{Deserialize, Serialize};
-
-/// Modified-Newton iterations allowed per load position of the nonlinear reference.
-pub const MAX_ITERATIONS: usize = 60;
-
-/// The quasi-static responses with the load's front at c·t for each of `times`: its weight
-/// only, solved linearly about the prestressed state (`linearised`) or with
-/// the members' geometric nonlinearity (modified Newton on the prestressed tangent).
-pub fn quasi_static(
-    bridge: &PrestressedBridge,
-    load: &MovingLoad,
-    times: &[f64],
-    linearised: bool,
-) -> Result<Vec<Sample>, SolverError> {
-    let model = &bridge.model;
-    let dead = &bridge.dead.solution;
-    let n = model.n_equations;
-    let zero = vec![0.0; n];
-    let mut u = vec![0.0; n];
-    let weight = load.weight_only();
-    let lives: Vec<Vec<f64>> = times
-        .iter()
-        .map(|&t| weight_vector(model, &weight, t))
-        .collect();
-    let scale = lives.iter().map(|f| norm(f)).fold(0.0, f64::max).max(1.0);
-    let dead_residual = bridge.dead_residual();
-    let mut solver = LinearSolver::new();
-    let mut factor: Option<Factorization> = None;
-    let mut out = Vec::with_capacity(times.len());
-    for (&t, live) in times.iter().zip(lives) {
-        let front = load.front(t);
-        if linearised {
-            u = live;
-            dead.factorization.solve_in_place(&mut u);
-        } else {
-            // Newton with the tangent refreshed only when the iteration slows: the
-            // factorisation is carried from one load position to the next.
-            let mut converged = false;
-            let mut last = f64::INFINITY;
-            for _ in 0..MAX_ITERATIONS {
-                let total: Vec<f64> = dead.q.iter().zip(&u).map(|(d, x)| d + x).collect();
-                let state = bridge
-                    .assembler
-                    .forces(model, &total, &bridge.dead.prestress);
-                let mut r: Vec<f64> = (0..n)
-                    .map(|i| bridge.dead_load[i] + live[i] - state.force[i] - dead_residual[i])
-                    .collect();
-                let size = norm(&r);
-                if size <= 1e-8 * scale {
-                    converged = true;
-                    break;
-                }
-                if size > 0.25 * last {
-                    let tangent = bridge
-                        .assembler
-                        .state(model, &total, &bridge.dead.prestress)
-                        .tangent;
-                    factor = Some(solver.factor_symmetric(&tangent, "quasi-static tangent")?);
-                }
-                last = size;
-                match &factor {
-                    Some(f) => f.solve_in_place(&mut r),
-                    None => dead.factorization.solve_in_place(&mut r),
-                }
-                u.iter_mut().zip(&r).for_each(|(x, d)| *x += d);
-            }
-            if !converged {
-                return Err(SolverError::NoConvergence {
-                    what: format!("quasi-static reference with the front at {front:.2} m"),
-                    iterations: MAX_ITERATIONS,
-                    residual: f64::NAN,
-                    tolerance: 1e-9,
-                });
-            }
-        }
-        out.push(responses::measure(bridge, &u, &zero, t, front));
-    }
-    Ok(out)
-}
 
 /// The DAFs the paper reports, each on the largest value over the member where it is a
 /// field: max_t max_e |X| / max_pos max_e |X_st|.
@@ -243,7 +161,7 @@ pub fn distributions(
     dead_hanger: &[f64],
 ) -> Distributions {
     let per = |f: &dyn Fn(&Sample) -> &Vec<f64>| per_station(dynamic, reference, f, |_| 0.0);
-    let at = responses::stations(bridge);
+    let at = responses::stations(&bridge.model);
     Distributions {
         girder_x: at.girder_elements,
         girder_nodes_x: at.girder_nodes,

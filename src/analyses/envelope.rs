@@ -14,14 +14,14 @@
 use super::bridge_code::{self, MarkedSpeed, Member, RealTrain};
 use super::dynamic_amplification::{self, Dafs};
 use super::passage;
-use super::responses::Sample;
 use super::sweep::Variant;
+use crate::bridge::responses::Sample;
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::moving_strip::MassModel;
 use crate::loads::trains::Train;
 use crate::scenario::Method;
 use crate::solvers::reduced;
-use crate::solvers::transient::TransientSettings;
+use crate::solvers::transient::{self, TransientSettings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -209,7 +209,7 @@ pub fn static_passage(variant: &Variant, train: &Train) -> Result<Vec<Sample>, S
     let count = (end / step).ceil() as usize;
     let times: Vec<f64> = (0..=count).map(|k| k as f64 * step).collect();
     let load = TransientSettings::train(bridge, train, MassModel::Mfm.terms(), 1.0, true).load;
-    dynamic_amplification::quasi_static(bridge, &load, &times, true)
+    transient::quasi_static(bridge, &load, &times, true)
 }
 
 /// The settings of a linearised passage of a train at `speed` m/s with the spec's model

@@ -1,11 +1,11 @@
 //! Prestressed modal analysis (paper Section 3, Fig. 4): the lowest modes of
 //! K_T φ = ω² M φ about the dead-load state, each classified from its shape.
 
-use super::prestressed::PrestressedBridge;
+use crate::bridge::prestressed::PrestressedBridge;
 use crate::error::Result;
 use crate::model::{Model, NodeKind};
-use crate::solvers::eigen;
-use crate::solvers::linear::multiply;
+use crate::numerics::eigen;
+use crate::numerics::linear::multiply;
 use serde::Serialize;
 
 /// The class of a mode, read from its shape.
@@ -66,13 +66,9 @@ pub struct Mode {
     pub shape: Vec<f64>,
 }
 
-/// The shift-invert Lanczos's shift σ, (rad/s)²: slightly below zero, so that K_T − σM
-/// stays positive definite.
-pub const SHIFT: f64 = -1e-2;
-
 /// The lowest `count` modes of the prestressed bridge.
 pub fn modes(bridge: &PrestressedBridge, count: usize) -> Result<Vec<Mode>> {
-    let pairs = eigen::lowest_modes(bridge.tangent(), &bridge.mass, count, SHIFT)?;
+    let pairs = eigen::lowest_modes(bridge.tangent(), &bridge.mass, count, eigen::SHIFT)?;
     Ok(pairs
         .values
         .iter()

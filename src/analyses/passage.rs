@@ -4,9 +4,9 @@
 
 use super::dynamic_amplification::{self, Dafs, Distributions};
 use super::modal::{self, Mode};
-use super::prestressed::PrestressedBridge;
-use super::responses::Sample;
 use super::spectrum;
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses::Sample;
 use crate::error::{Error, SolverError};
 use crate::solvers::reduced::{self, ReducedModel, ReducedTransient};
 use crate::solvers::transient::{

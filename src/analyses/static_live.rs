@@ -1,13 +1,13 @@
 //! Static responses: member forces of the dead-load state and the quasi-static increment of
 //! a live strip load.
 
-use super::prestressed::PrestressedBridge;
-use super::responses;
 use crate::assembly::{Assembler, StructuralState};
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses;
 use crate::elements::beam;
 use crate::error::Result;
 use crate::model::Model;
-use crate::solvers::static_newton;
+use crate::numerics::static_newton;
 use serde::Serialize;
 
 /// The local load vectors of a vertical strip of weight `p` (N/m) over X1 ∈ [a, b] at

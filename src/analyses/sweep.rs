@@ -3,7 +3,7 @@
 
 use super::dynamic_amplification::Dafs;
 use super::passage::{self, Advance, ModalFacts, PassageResult, Peak};
-use super::prestressed::PrestressedBridge;
+use crate::bridge::prestressed::PrestressedBridge;
 use crate::error::SolverError;
 use crate::error::{Error, InputError};
 use crate::loads::MovingLoad;

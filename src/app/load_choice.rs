@@ -4,7 +4,7 @@
 //! the same TOML `[[axle]]` tables `tiedarch run --axles` and `tiedarch envelope --trains`
 //! read.
 
-use crate::analyses::prestressed::PrestressedBridge;
+use crate::bridge::prestressed::PrestressedBridge;
 use crate::error::InputError;
 use crate::loads::trains::Train;
 use std::sync::Arc;

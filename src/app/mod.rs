@@ -637,7 +637,7 @@ fn arrow_scale(snap: &Snapshot, span: f64) -> Option<f64> {
 /// The strip's inertial force per metre as vertical arrows standing on the deformed deck,
 /// the three parts side by side across the track, in the scale of [`arrow_scale`].
 fn inertial_arrows(
-    bridge: &crate::analyses::prestressed::PrestressedBridge,
+    bridge: &crate::bridge::prestressed::PrestressedBridge,
     snap: &Snapshot,
 ) -> Vec<scene::Arrow> {
     let Some(scale) = arrow_scale(snap, bridge.model.span) else {

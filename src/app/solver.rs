@@ -22,9 +22,9 @@ use super::load_choice::LoadChoice;
 use crate::analyses::dynamic_amplification::{self, Dafs};
 use crate::analyses::modal::Mode;
 use crate::analyses::passage::ModalFacts;
-use crate::analyses::prestressed::PrestressedBridge;
-use crate::analyses::responses::Sample;
 use crate::analyses::sweep::Variant;
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses::Sample;
 use crate::error::{Error, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::moving_strip::{InertialForce, MassModel, Terms};
@@ -167,7 +167,7 @@ pub struct ComparisonTrack {
 
 impl History {
     /// The history as samples (the recorded scalars only), for
-    /// [`crate::analyses::responses::history_csv`].
+    /// [`crate::bridge::responses::history_csv`].
     pub fn samples(&self) -> Vec<Sample> {
         (0..self.t.len())
             .map(|i| {
@@ -1488,9 +1488,9 @@ mod tests {
         h.pump();
         let s = h.latest();
         let text =
-            crate::analyses::responses::history_csv(&s.history.samples(), &s.reference.samples());
+            crate::bridge::responses::history_csv(&s.history.samples(), &s.reference.samples());
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], crate::analyses::responses::HISTORY_CSV_HEADER);
+        assert_eq!(lines[0], crate::bridge::responses::HISTORY_CSV_HEADER);
         assert_eq!(lines.len(), 1 + s.history.t.len());
         assert!(
             lines[1..]

@@ -12,7 +12,7 @@
 
 use super::solver::{Command, RunStatus, Snapshot};
 use super::{AppOptions, TiedArchApp};
-use crate::analyses::responses::history_csv;
+use crate::bridge::responses::history_csv;
 use crate::scenario::Scenario;
 use eframe::egui;
 use std::cell::RefCell;

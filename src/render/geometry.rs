@@ -411,7 +411,7 @@ pub fn sequential(t: f64) -> [f32; 3] {
 mod tests {
     use super::*;
     use crate::analyses::modal;
-    use crate::analyses::prestressed::PrestressedBridge;
+    use crate::bridge::prestressed::PrestressedBridge;
     use crate::scenario::Scenario;
 
     #[test]

@@ -21,7 +21,7 @@
 //!   terms at its ends are integrated in the step, as rank-one terms n_iᵀ n_k of the track
 //!   rows at their Gauss points; an axle is one such term;
 //! - every recorded response (the linear functionals of
-//!   [`crate::analyses::responses::Probes`]) as a matrix over the modes, P Φ, and over
+//!   [`crate::bridge::responses::Probes`]) as a matrix over the modes, P Φ, and over
 //!   the static correction's load columns, P (K_T0⁻¹ − Φ Ω⁻² Φᵀ) E, with E the girder
 //!   equations a track-line load reaches: a record costs two dense products over a block
 //!   of steps, and the full displacement vector is formed only when asked for
@@ -32,16 +32,13 @@
 //! girder at that instant, its weight and the moving mass's interaction forces
 //! −(M_ns ä + C_ns u̇ + K_ns u) at the modal state.
 
-use super::eigen::{self, Subspace, Wanted};
 use super::generalized_alpha::GeneralizedAlpha;
-use super::linear::{dot, multiply};
 use super::transient::{
     Growth, Progress, Record, Recording, Schedule, State, StepOutcome, StepRule, Stepper,
     TransientSettings, integrator,
 };
-use crate::analyses::modal;
-use crate::analyses::prestressed::PrestressedBridge;
-use crate::analyses::responses::{Probe, Sample};
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses::{Probe, Sample};
 use crate::elements::beam;
 use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
@@ -49,6 +46,8 @@ use crate::loads::MovingLoad;
 use crate::loads::moving_strip::track_rows;
 use crate::model::Model;
 use crate::model::symmetry::Mirror;
+use crate::numerics::eigen::{self, Subspace, Wanted};
+use crate::numerics::linear::{dot, multiply};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
@@ -432,7 +431,7 @@ impl ReducedModel {
             bridge.tangent(),
             &bridge.mass,
             Wanted::Below(limit),
-            modal::SHIFT,
+            eigen::SHIFT,
             subspace,
         )?;
         let below: Vec<usize> = (0..pairs.values.len())
@@ -1048,7 +1047,7 @@ impl ReducedModel {
         if d.len() == self.scalar_rows {
             probes.scalars(d, a, t, front)
         } else {
-            probes.sample(bridge, d, a, t, front)
+            probes.sample(&bridge.model, &bridge.dead, d, a, t, front)
         }
     }
 }
@@ -1563,7 +1562,8 @@ impl ReducedTransient {
         let r = reduced.len();
         let probes = &bridge.probes;
         let first = probes.sample(
-            &bridge,
+            &bridge.model,
+            &bridge.dead,
             &vec![0.0; probes.displacement.len()],
             &vec![0.0; probes.acceleration.len()],
             0.0,

@@ -17,17 +17,17 @@
 //! browser frame loop all drive the same object.
 
 use super::generalized_alpha::GeneralizedAlpha;
-use super::linear::{Factorization, LinearSolver, multiply};
-use super::static_newton::norm;
-use crate::analyses::prestressed::PrestressedBridge;
-use crate::analyses::responses::{self, Sample};
 use crate::assembly::{Assembler, SparseMatrix};
+use crate::bridge::prestressed::PrestressedBridge;
+use crate::bridge::responses::{self, Sample};
 use crate::elements::beam;
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::axle_train::AxleTrain;
 use crate::loads::moving_strip::{ElementLoad, MovingStrip, Terms};
 use crate::loads::trains::Train;
+use crate::numerics::linear::{Factorization, LinearSolver, multiply};
+use crate::numerics::static_newton::norm;
 pub use crate::scenario::Method;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -388,7 +388,7 @@ impl Record {
     pub fn advance(&mut self, bridge: &PrestressedBridge, u: &[f64], a: &[f64]) {
         let record = self.settings.record;
         self.advance_with(|time, front| match record {
-            Recording::All => responses::measure(bridge, u, a, time, front),
+            Recording::All => bridge.measure(u, a, time, front),
             Recording::Probes => {
                 let probes = &bridge.probes;
                 let d = &probes.displacement[..probes.scalar_rows()];
@@ -456,12 +456,7 @@ pub trait Stepper {
         linearised: bool,
     ) -> Result<Vec<Sample>, SolverError> {
         let settings = &self.progress().record.settings;
-        let mut samples = crate::analyses::dynamic_amplification::quasi_static(
-            bridge,
-            &settings.load,
-            times,
-            linearised,
-        )?;
+        let mut samples = quasi_static(bridge, &settings.load, times, linearised)?;
         if settings.record == Recording::Probes {
             samples.iter_mut().for_each(Sample::keep_scalars);
         }
@@ -550,7 +545,7 @@ impl Transient {
         };
         let growth = Growth::new(&bridge, &settings.load, schedule.end_time);
         let n = model.n_equations;
-        let first = responses::measure(&bridge, &vec![0.0; n], &vec![0.0; n], 0.0, 0.0);
+        let first = bridge.measure(&vec![0.0; n], &vec![0.0; n], 0.0, 0.0);
         Ok(Self {
             bridge,
             record: Record::new(settings, schedule, first),
@@ -812,6 +807,84 @@ impl Transient {
 
 fn diverged(time: f64, step: usize, cause: String) -> SolverError {
     SolverError::Diverged { time, step, cause }
+}
+
+/// Modified-Newton iterations allowed per load position of the nonlinear reference.
+pub const QUASI_STATIC_ITERATIONS: usize = 60;
+
+/// The quasi-static reference of the DAFs (paper eq. 9): the responses with the load's front
+/// at c·t for each of `times`, its weight only, solved linearly about the prestressed state (`linearised`) or with
+/// the members' geometric nonlinearity (modified Newton on the prestressed tangent).
+pub fn quasi_static(
+    bridge: &PrestressedBridge,
+    load: &MovingLoad,
+    times: &[f64],
+    linearised: bool,
+) -> Result<Vec<Sample>, SolverError> {
+    let model = &bridge.model;
+    let dead = &bridge.dead.solution;
+    let n = model.n_equations;
+    let zero = vec![0.0; n];
+    let mut u = vec![0.0; n];
+    let weight = load.weight_only();
+    let lives: Vec<Vec<f64>> = times
+        .iter()
+        .map(|&t| weight_vector(model, &weight, t))
+        .collect();
+    let scale = lives.iter().map(|f| norm(f)).fold(0.0, f64::max).max(1.0);
+    let dead_residual = bridge.dead_residual();
+    let mut solver = LinearSolver::new();
+    let mut factor: Option<Factorization> = None;
+    let mut out = Vec::with_capacity(times.len());
+    for (&t, live) in times.iter().zip(lives) {
+        let front = load.front(t);
+        if linearised {
+            u = live;
+            dead.factorization.solve_in_place(&mut u);
+        } else {
+            // Newton with the tangent refreshed only when the iteration slows: the
+            // factorisation is carried from one load position to the next.
+            let mut converged = false;
+            let mut last = f64::INFINITY;
+            for _ in 0..QUASI_STATIC_ITERATIONS {
+                let total: Vec<f64> = dead.q.iter().zip(&u).map(|(d, x)| d + x).collect();
+                let state = bridge
+                    .assembler
+                    .forces(model, &total, &bridge.dead.prestress);
+                let mut r: Vec<f64> = (0..n)
+                    .map(|i| bridge.dead_load[i] + live[i] - state.force[i] - dead_residual[i])
+                    .collect();
+                let size = norm(&r);
+                if size <= 1e-8 * scale {
+                    converged = true;
+                    break;
+                }
+                if size > 0.25 * last {
+                    let tangent = bridge
+                        .assembler
+                        .state(model, &total, &bridge.dead.prestress)
+                        .tangent;
+                    factor = Some(solver.factor_symmetric(&tangent, "quasi-static tangent")?);
+                }
+                last = size;
+                match &factor {
+                    Some(f) => f.solve_in_place(&mut r),
+                    None => dead.factorization.solve_in_place(&mut r),
+                }
+                u.iter_mut().zip(&r).for_each(|(x, d)| *x += d);
+            }
+            if !converged {
+                return Err(SolverError::NoConvergence {
+                    what: format!("quasi-static reference with the front at {front:.2} m"),
+                    iterations: QUASI_STATIC_ITERATIONS,
+                    residual: f64::NAN,
+                    tolerance: 1e-9,
+                });
+            }
+        }
+        out.push(bridge.measure(&u, &zero, t, front));
+    }
+    Ok(out)
 }
 
 /// The global load vector of a load's element forces at time t (for the weight alone, the

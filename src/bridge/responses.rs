@@ -2,7 +2,7 @@
 //! quasi-static reference: the same measurement serves both, so their ratio (the DAF)
 //! compares like with like.
 
-use super::prestressed::PrestressedBridge;
+use super::zero_configuration::ZeroConfiguration;
 use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::elements::{beam, cable};
 use crate::model::Model;
@@ -200,8 +200,9 @@ pub fn at_nodes<T>(ends: Vec<[T; 2]>, mean: impl Fn(&[T]) -> T) -> Vec<T> {
 /// Rows per hanger: the global translations of its bottom element's two ends.
 const HANGER_ROWS: usize = 6;
 
-/// Everything [`measure`] reads, as linear functionals of the equation vector built once
-/// per bridge: a step's record then costs a few dot products per element instead of
+/// Everything a bridge's measurement reads
+/// ([`super::prestressed::PrestressedBridge::measure`]), as linear functionals of the
+/// equation vector built once per bridge: a step's record then costs a few dot products per element instead of
 /// gathering and transforming every element's displacements. The functionals are also
 /// what a reduced model projects on its modes ([`crate::solvers::reduced`]): a record is
 /// [`Probes::sample`] of their values, however they were obtained.
@@ -354,14 +355,14 @@ impl Probes {
     /// large-deformation response.
     pub fn sample(
         &self,
-        bridge: &PrestressedBridge,
+        model: &Model,
+        dead_state: &ZeroConfiguration,
         d: &[f64],
         a: &[f64],
         time: f64,
         front: f64,
     ) -> Sample {
-        let model = &bridge.model;
-        let beam_axial = &bridge.dead.solution.state.beam_axial;
+        let beam_axial = &dead_state.solution.state.beam_axial;
         let (girder_rows, mut rest) = d[self.scalar_rows()..].split_at(self.girder.rows());
         let (girder_m2, girder_n) = self.girder.forces(girder_rows, beam_axial);
         let (mut rib_m2, mut rib_n) = (Vec::new(), Vec::new());
@@ -383,7 +384,7 @@ impl Probes {
                 cable::response(
                     &el.section,
                     &el.chord,
-                    bridge.dead.prestress[el.hanger],
+                    dead_state.prestress[el.hanger],
                     &total,
                 )
                 .axial_force
@@ -401,19 +402,6 @@ impl Probes {
     }
 }
 
-/// Measures the responses at the live displacement `u` and acceleration `a` (relative to
-/// the dead-load state).
-pub fn measure(bridge: &PrestressedBridge, u: &[f64], a: &[f64], time: f64, front: f64) -> Sample {
-    let probes = &bridge.probes;
-    probes.sample(
-        bridge,
-        &Probes::read(&probes.displacement, u),
-        &Probes::read(&probes.acceleration, a),
-        time,
-        front,
-    )
-}
-
 /// The X1 stations of the recorded fields, for plotting the distributions.
 #[derive(Debug, Clone, Default)]
 pub struct Stations {
@@ -427,9 +415,8 @@ pub struct Stations {
     pub rib_nodes: Vec<f64>,
 }
 
-/// Where [`Sample`]'s fields are recorded.
-pub fn stations(bridge: &PrestressedBridge) -> Stations {
-    let model = &bridge.model;
+/// Where [`Sample`]'s fields are recorded on `model`.
+pub fn stations(model: &Model) -> Stations {
     let x = |n: usize| model.nodes[n].position.x;
     let mid = |e: &usize| {
         let n = model.beams[*e].nodes;

@@ -68,6 +68,10 @@ pub enum Wanted {
     Below(f64),
 }
 
+/// The shift-invert Lanczos's shift σ, (rad/s)²: slightly below zero, so that K_T − σM
+/// stays positive definite.
+pub const SHIFT: f64 = -1e-2;
+
 /// Computes the `count` lowest modes above the shift σ, (rad/s)².
 pub fn lowest_modes(
     k: &SparseMatrix,

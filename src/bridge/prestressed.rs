@@ -1,14 +1,14 @@
 //! The prestressed dead-load state that every later analysis starts from: the model, its
 //! assembler and mass matrix, and the zero configuration (paper Section 2.1).
 
-use super::responses::Probes;
+use super::responses::{Probes, Sample};
+use super::zero_configuration::{self, ZeroConfiguration};
 use crate::assembly::{Assembler, SparseMatrix};
 use crate::error::{InputError, Result};
 use crate::model::Model;
+use crate::numerics::linear::LinearSolver;
 use crate::scenario::derived::TiedArchProperties;
 use crate::scenario::{Scenario, StructureKind};
-use crate::solvers::linear::LinearSolver;
-use crate::solvers::zero_configuration::{self, ZeroConfiguration};
 
 /// The most equations a model may have: 20 times paper-300's default mesh (2537). Its dead
 /// state and modes take 0.3 s at 5 000 equations (release, 2-core machine) and more than two
@@ -124,5 +124,19 @@ impl PrestressedBridge {
     /// The tangent stiffness of the prestressed dead-load state.
     pub fn tangent(&self) -> &SparseMatrix {
         &self.dead.solution.state.tangent
+    }
+
+    /// Measures the responses at the live displacement `u` and acceleration `a` (relative to
+    /// the dead-load state).
+    pub fn measure(&self, u: &[f64], a: &[f64], time: f64, front: f64) -> Sample {
+        let probes = &self.probes;
+        probes.sample(
+            &self.model,
+            &self.dead,
+            &Probes::read(&probes.displacement, u),
+            &Probes::read(&probes.acceleration, a),
+            time,
+            front,
+        )
     }
 }

@@ -21,11 +21,11 @@
 //! hanger in compression (a cable cannot carry it; its chain of cable elements has a
 //! negative initial-stress stiffness) or a tangent K_T0 that is not positive definite.
 
-use super::linear::{Factorization, LinearSolver};
-use super::static_newton::{self, StaticSolution};
 use crate::assembly::Assembler;
 use crate::error::SolverError;
 use crate::model::Model;
+use crate::numerics::linear::{Factorization, LinearSolver};
+use crate::numerics::static_newton::{self, StaticSolution};
 use nalgebra::{DMatrix, DVector};
 
 /// Largest vertical anchor displacement accepted, m (spec: 0.01 mm).
