@@ -490,7 +490,17 @@ pub fn check_set(set: &[(PathBuf, ShardFile)]) -> Result<(), InputError> {
 
 /// The FNV-1a hash of a case list's canonical text, prefixed by the command and [`PROGRAM`].
 pub fn case_hash(command: &str, text: &str) -> String {
-    crate::paper::hash(&format!("{PROGRAM}|{command}|{text}"))
+    hash(&format!("{PROGRAM}|{command}|{text}"))
+}
+
+/// FNV-1a, 64 bits: a stable file name for a cache key.
+pub fn hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 #[cfg(test)]

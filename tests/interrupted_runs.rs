@@ -16,6 +16,7 @@ use std::thread::sleep;
 use std::time::{Duration, Instant};
 use tiedarch::analyses::sweep::CSV_HEADER;
 use tiedarch::paper;
+use tiedarch::shard;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tiedarch-{name}-{}", std::process::id()));
@@ -200,7 +201,7 @@ fn assert_cache_whole(dir: &Path) -> usize {
             .as_str()
             .unwrap()
             .to_string();
-        assert_eq!(paper::hash(&key), stem, "{}", file.display());
+        assert_eq!(shard::hash(&key), stem, "{}", file.display());
         assert!(paper::parse_cache_entry(&text, &key).is_ok());
     }
     entries.len()

@@ -20,6 +20,7 @@ use crate::atomic_file::write_atomically;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
+use crate::shard::hash;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -111,16 +112,6 @@ impl Job {
             self.solver.name()
         ))
     }
-}
-
-/// FNV-1a, 64 bits: a stable file name for a cache key.
-pub fn hash(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
 }
 
 /// Time histories at X1/L = 0.75 (and 0.5) with their quasi-static reference.
