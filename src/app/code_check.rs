@@ -7,8 +7,10 @@
 //!
 //! A page has no threads, so in the browser the tab says where to run it instead.
 
-use super::plots::{PHI2_COLOUR, RESONANCE_COLOUR, acceleration_bands};
 use super::solver::Snapshot;
+use super::style::{
+    ERROR_TEXT, MEMBER_COLOURS, OK_TEXT, PHI2_COLOUR, RESONANCE_COLOUR, acceleration_bands,
+};
 use crate::analyses::bridge_code::Member;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::analyses::envelope::{self, EnvelopeSpec};
@@ -279,7 +281,7 @@ pub fn code_check_ui(ui: &mut egui::Ui, check: &mut CodeCheck, snap: &Snapshot, 
     check.poll();
     inputs_ui(ui, check, snap);
     if let Some(e) = &check.error {
-        ui.colored_label(egui::Color32::from_rgb(255, 110, 110), e);
+        ui.colored_label(ERROR_TEXT, e);
     }
     let Some((envelope, wall)) = check.current(snap) else {
         ui.label(
@@ -468,11 +470,7 @@ fn acceleration_plot(ui: &mut egui::Ui, e: &Envelope, width: f32, height: f32) {
 }
 
 fn daf_plot(ui: &mut egui::Ui, e: &Envelope, width: f32, height: f32) {
-    let colours = [
-        (Member::Girder, egui::Color32::from_rgb(240, 150, 60)),
-        (Member::Arch, egui::Color32::from_rgb(90, 160, 240)),
-        (Member::Hanger, egui::Color32::from_rgb(200, 200, 90)),
-    ];
+    let colours = MEMBER_COLOURS;
     Plot::new("envelope_daf")
         .height(height)
         .width(width)
@@ -526,11 +524,7 @@ fn verdict_ui(ui: &mut egui::Ui, e: &Envelope, wall: Option<f64>) {
     match e.checks.first() {
         Some(c) => {
             let exceeded = c.ratio > 1.0;
-            let colour = if exceeded {
-                egui::Color32::from_rgb(255, 110, 110)
-            } else {
-                egui::Color32::from_rgb(120, 220, 120)
-            };
+            let colour = if exceeded { ERROR_TEXT } else { OK_TEXT };
             ui.add(
                 egui::Label::new(
                     egui::RichText::new(format!(
@@ -565,7 +559,7 @@ fn verdict_ui(ui: &mut egui::Ui, e: &Envelope, wall: Option<f64>) {
         .small();
         ui.add(
             egui::Label::new(if c.ratio > 1.0 {
-                text.color(egui::Color32::from_rgb(255, 110, 110))
+                text.color(ERROR_TEXT)
             } else {
                 text
             })

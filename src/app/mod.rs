@@ -10,6 +10,7 @@ pub mod panels;
 pub mod plots;
 pub mod snapshot;
 pub mod solver;
+pub mod style;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -473,13 +474,13 @@ impl TiedArchApp {
         // Comparing: the chosen model's girder in its colour, then the others' in theirs.
         let chosen = (snap.comparing && g.serial != u64::MAX).then_some(Overlay {
             state: &g.state,
-            colour: model_choice::colour(snap.settings.model),
+            colour: style::colour(snap.settings.model),
         });
         let overlays: Vec<Overlay<'_>> = chosen
             .into_iter()
             .chain(g.comparison.iter().map(|(m, state)| Overlay {
                 state,
-                colour: model_choice::colour(*m),
+                colour: style::colour(*m),
             }))
             .collect();
         let drawn = if g.motion.alpha() < 1.0 {
@@ -591,9 +592,6 @@ impl eframe::App for TiedArchApp {
     }
 }
 
-/// Colours of the inertial-force parts: standard, Coriolis, centripetal.
-const INERTIAL_COLOURS: [[f32; 3]; 3] = [[0.30, 0.75, 1.0], [0.95, 0.35, 0.85], [1.0, 0.85, 0.25]];
-
 /// The largest |part| of the strip's inertial force, N/m, for each part.
 fn inertial_peaks(snap: &Snapshot) -> [f64; 3] {
     let mut m = [0.0f64; 3];
@@ -657,7 +655,7 @@ fn inertial_arrows(
                 x1: f.x1,
                 lateral: e + 1.5 * (k as f64 - 1.0),
                 length: v / scale,
-                colour: INERTIAL_COLOURS[k],
+                colour: style::INERTIAL_COLOURS[k],
             });
         }
     }
@@ -675,11 +673,15 @@ fn view_key(snap: &Snapshot, arrows: bool) -> Vec<(String, egui::Color32)> {
             egui::Color32::GRAY,
         ));
         let names = ["standard −λü", "Coriolis −2λc u̇'", "centripetal −λc²u''"];
-        for ((name, peak), c) in names.iter().zip(inertial_peaks(snap)).zip(INERTIAL_COLOURS) {
+        for ((name, peak), c) in names
+            .iter()
+            .zip(inertial_peaks(snap))
+            .zip(style::INERTIAL_COLOURS)
+        {
             if peak > 0.0 {
                 key.push((
                     format!("{name}: up to {:.1} kN/m", peak / 1e3),
-                    model_choice::rgb32(c),
+                    style::rgb32(c),
                 ));
             }
         }
@@ -731,7 +733,7 @@ fn comparison_key(snap: &Snapshot) -> Vec<(String, egui::Color32)> {
     } else {
         format!("{} (terms switched)", model_choice::label(chosen))
     };
-    std::iter::once((chosen_name, model_choice::colour32(chosen)))
+    std::iter::once((chosen_name, style::colour32(chosen)))
         .chain(snap.comparison.iter().map(|t| {
             let name = match &t.diverged {
                 Some((time, _)) => {
@@ -739,7 +741,7 @@ fn comparison_key(snap: &Snapshot) -> Vec<(String, egui::Color32)> {
                 }
                 None => model_choice::label(t.model),
             };
-            (name, model_choice::colour32(t.model))
+            (name, style::colour32(t.model))
         }))
         .collect()
 }

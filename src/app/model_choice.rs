@@ -1,32 +1,8 @@
 //! What the visualiser adds to the strip's mass models
-//! (`tiedarch::loads::moving_strip::{MassModel, Terms}`): display colours and the
-//! explanations beside the term switches.
+//! (`tiedarch::loads::moving_strip::{MassModel, Terms}`): display names and the
+//! explanations beside the term switches (their colours: [`super::style`]).
 
 pub use crate::loads::moving_strip::{MassModel, Terms};
-
-/// A fixed display colour (sRGB) of a model, for comparisons.
-pub fn colour(model: MassModel) -> [f32; 3] {
-    match model {
-        MassModel::Mfm => [0.60, 0.60, 0.60],
-        MassModel::Sa => [0.20, 0.55, 0.95],
-        MassModel::Nsa => [0.95, 0.45, 0.10],
-        MassModel::NsaC => [0.35, 0.80, 0.35],
-    }
-}
-
-/// An sRGB colour of the renderer ([0, 1] per channel) as egui's colour type.
-pub fn rgb32(c: [f32; 3]) -> eframe::egui::Color32 {
-    eframe::egui::Color32::from_rgb(
-        (c[0] * 255.0) as u8,
-        (c[1] * 255.0) as u8,
-        (c[2] * 255.0) as u8,
-    )
-}
-
-/// [`colour`] as egui's colour type, for plots and keys.
-pub fn colour32(model: MassModel) -> eframe::egui::Color32 {
-    rgb32(colour(model))
-}
 
 /// The model's name as the panels show it (upper case).
 pub fn label(model: MassModel) -> String {

@@ -108,7 +108,7 @@ pub fn check_parameter(scenario: &Scenario, key: &str, text: &str) -> Result<Sce
 /// A red banner across the view.
 pub fn banner(ui: &mut egui::Ui, text: &str) {
     egui::Frame::new()
-        .fill(egui::Color32::from_rgb(120, 20, 20))
+        .fill(super::style::BANNER_FILL)
         .inner_margin(6.0)
         .show(ui, |ui| {
             ui.colored_label(egui::Color32::WHITE, text);

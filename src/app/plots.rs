@@ -5,8 +5,12 @@
 
 use super::curves;
 use super::load_choice::LoadChoice;
-use super::model_choice::{MassModel, colour32 as colour, label};
+use super::model_choice::{MassModel, label};
 use super::solver::{Command, DafPoint, History, Snapshot};
+use super::style::{
+    NATURAL_FREQUENCY_COLOUR, PHI2_COLOUR, PHI3_COLOUR, RESONANCE_COLOUR, STABILITY_LIMIT_FILL,
+    acceleration_bands, colour32 as colour,
+};
 use super::{PlotTab, Response, TiedArchApp};
 use crate::analyses::bridge_code::{self, Member};
 use crate::analyses::spectrum::amplitude_spectrum;
@@ -15,14 +19,6 @@ use egui_plot::{
     Axis, AxisHints, Corner, HLine, Legend, Line, LineStyle, Plot, PlotPoint, PlotUi, Points, Span,
     VLine, VPlacement, log_grid_spacer,
 };
-
-/// Φ2's colour on every plot.
-pub const PHI2_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 200, 120);
-/// Φ3's colour.
-pub const PHI3_COLOUR: egui::Color32 = egui::Color32::from_rgb(200, 120, 220);
-/// The colour of resonance-speed markers.
-pub const RESONANCE_COLOUR: egui::Color32 =
-    egui::Color32::from_rgba_premultiplied(230, 80, 80, 150);
 
 /// The member whose determinant length LΦ applies to a response: the girder's
 /// deflections to the girder, the crown's to the arch.
@@ -59,37 +55,6 @@ pub fn phi_lines(p: &mut PlotUi, snap: &Snapshot, member: Member) {
         )
         .color(PHI3_COLOUR)
         .style(LineStyle::dotted_dense()),
-    );
-}
-
-/// The deck-acceleration limits (EN 1990 A2.4.4.2.1) as bands: below 3.5 m/s², up to
-/// 5 m/s² (ballasted track exceeded), above (direct fastening exceeded), to `top`.
-pub fn acceleration_bands(p: &mut PlotUi, top: f64) {
-    let (ballasted, direct) = (
-        bridge_code::BALLASTED_LIMIT,
-        bridge_code::DIRECT_FASTENING_LIMIT,
-    );
-    let top = top.max(1.2 * direct);
-    p.span(
-        Span::new(format!("≤ {ballasted} m/s²"), 0.0..=ballasted)
-            .axis(Axis::Y)
-            .fill(egui::Color32::from_rgba_unmultiplied(60, 160, 80, 28)),
-    );
-    p.span(
-        Span::new(
-            format!("> {ballasted} m/s²: ballasted limit"),
-            ballasted..=direct,
-        )
-        .axis(Axis::Y)
-        .fill(egui::Color32::from_rgba_unmultiplied(230, 170, 40, 40)),
-    );
-    p.span(
-        Span::new(
-            format!("> {direct} m/s²: direct-fastening limit"),
-            direct..=top,
-        )
-        .axis(Axis::Y)
-        .fill(egui::Color32::from_rgba_unmultiplied(220, 60, 60, 40)),
     );
 }
 
@@ -385,7 +350,7 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                         l..=top.max(l),
                     )
                     .axis(Axis::X)
-                    .fill(egui::Color32::from_rgba_unmultiplied(220, 60, 60, 30)),
+                    .fill(STABILITY_LIMIT_FILL),
                 );
             }
             for m in MassModel::ALL {
@@ -551,10 +516,7 @@ fn spectrum_plot(
             // One legend entry for all the lines (the same name groups them).
             let name = format!("natural frequencies, modes 1-{}", snap.modes.len());
             for m in snap.modes.iter().filter(|m| m.frequency_hz.is_finite()) {
-                p.vline(
-                    VLine::new(name.clone(), m.frequency_hz)
-                        .color(egui::Color32::from_rgba_unmultiplied(250, 200, 60, 120)),
-                );
+                p.vline(VLine::new(name.clone(), m.frequency_hz).color(NATURAL_FREQUENCY_COLOUR));
             }
         });
 }

@@ -90,7 +90,7 @@ pub fn view_ui(
         }
     }
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(27, 27, 30));
+    painter.rect_filled(rect, 0.0, super::style::VIEW_BACKGROUND);
     if gpu {
         let ppp = ui.ctx().pixels_per_point();
         let callback = MembersCallback {
@@ -170,7 +170,7 @@ fn legend_ui(painter: &egui::Painter, rect: egui::Rect, legend: &Legend) {
             origin + egui::vec2(t0 * w, 0.0),
             egui::vec2(w / n as f32 + 0.5, h),
         );
-        painter.rect_filled(r, 0.0, super::model_choice::rgb32(c));
+        painter.rect_filled(r, 0.0, super::style::rgb32(c));
     }
     let label = |v: f64| {
         if v.abs() >= 1000.0 {
