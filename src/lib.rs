@@ -1,7 +1,9 @@
 //! tiedarch: the dynamics of a tied-arch railway bridge under moving loads.
 //!
-//! Data flows one way: [`scenario`] → [`model`] → [`solvers`] and [`analyses`] → results.
-//! Nothing here draws; the visualiser depends on this core, never the reverse.
+//! Data flows one way: [`scenario`] → [`model`] → [`numerics`] → [`bridge`] → [`solvers`] →
+//! [`analyses`] → results; each module uses only its own layer and those below (README "How
+//! the code is laid out", checked by `tests/layers.rs`). Nothing here draws; the visualiser
+//! depends on this core, never the reverse.
 
 pub mod analyses;
 pub mod assembly;

@@ -1,0 +1,342 @@
+//! The crate's layers, defined once here, and the check that every path into another
+//! top-level module of `src/` goes down or sideways, never up: a core module never names a
+//! front end, a solver never names an analysis (README "How the code is laid out").
+//!
+//! What counts as an import is every `crate::<module>` path in the library's code and every
+//! `tiedarch::<module>` path in the binary's (`use` lines, grouped `crate::{..}` lists and
+//! paths written inline alike), comments left out. A `super::` path stays inside its
+//! top-level module, so a top-level module file may use `super::` only inside an inline
+//! `mod` (its tests).
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// The layers, lowest first: a module may name the modules of its own layer and of the
+/// layers below it. Every top-level module of `src/` (a `src/<name>.rs` or a `src/<name>/`)
+/// must be in exactly one.
+const LAYERS: &[(&str, &[&str])] = &[
+    // Errors as values, and the atomic file writes every output goes through.
+    ("foundation", &["error", "atomic_file"]),
+    // The input: scenarios, their keys and derived properties.
+    ("scenario", &["scenario"]),
+    // Pure element kernels.
+    ("elements", &["elements"]),
+    // The finite-element model built from a scenario.
+    ("model", &["model"]),
+    // Its sparse assembly, and the moving loads on its track line.
+    ("assembly and loads", &["assembly", "loads"]),
+    // Linear systems, static Newton-Raphson and the eigensolver on an assembled system.
+    ("numerics", &["numerics"]),
+    // The prestressed bridge: its zero configuration, probes and response measurement.
+    ("bridge", &["bridge"]),
+    // The transient runs: they step a bridge and record its responses.
+    ("solvers", &["solvers"]),
+    // Modes, passages and their DAFs, sweeps, envelopes, the code check, spectra.
+    ("analyses", &["analyses"]),
+    // Studies and their split into shards.
+    ("studies", &["study", "shard"]),
+    // Front ends from here up: nothing below may name them.
+    ("fonts", &["fonts"]),
+    ("paper and renderer", &["paper", "render"]),
+    ("visualiser", &["app"]),
+    ("command line", &["cli", "main"]),
+];
+
+/// The lowest front-end layer: the layers below it are the numerical core.
+const FIRST_FRONT_END: &str = "fonts";
+
+/// The layer index of a top-level module.
+fn layer_of(module: &str) -> Option<usize> {
+    LAYERS
+        .iter()
+        .position(|(_, modules)| modules.contains(&module))
+}
+
+fn front_end_start() -> usize {
+    LAYERS
+        .iter()
+        .position(|(name, _)| *name == FIRST_FRONT_END)
+        .expect("FIRST_FRONT_END names a layer")
+}
+
+/// Every `.rs` file under `dir`.
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in fs::read_dir(dir).expect("src/ is readable") {
+        let path = entry.expect("a directory entry").path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The code of a file with its comments (line, doc and block) and the contents of its
+/// string and character literals blanked out, lines kept: a `//` or a path inside a literal
+/// is no comment and no import.
+fn without_comments(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < c.len() {
+        let next = c.get(i + 1).copied();
+        if c[i] == '/' && next == Some('/') {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+        } else if c[i] == '/' && next == Some('*') {
+            let mut depth = 0;
+            while i < c.len() {
+                if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+                    depth += 1;
+                    i += 2;
+                } else if c[i] == '*' && c.get(i + 1) == Some(&'/') {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    if c[i] == '\n' {
+                        out.push('\n');
+                    }
+                    i += 1;
+                }
+            }
+        } else if c[i] == 'r'
+            && matches!(next, Some('"' | '#'))
+            && !is_ident(c.get(i.wrapping_sub(1)))
+        {
+            // A raw string r#"..."#: to the quote followed by as many hashes.
+            let hashes = c[i + 1..].iter().take_while(|&&h| h == '#').count();
+            let open = i + 1 + hashes;
+            if c.get(open) != Some(&'"') {
+                out.push(c[i]);
+                i += 1;
+                continue;
+            }
+            let mut j = open + 1;
+            while j < c.len()
+                && !(c[j] == '"'
+                    && c[j + 1..]
+                        .iter()
+                        .take(hashes)
+                        .filter(|&&h| h == '#')
+                        .count()
+                        == hashes)
+            {
+                j += 1;
+            }
+            let end = (j + 1 + hashes).min(c.len());
+            out.extend(blanked(&c[i..end]));
+            i = end;
+        } else if c[i] == '"' {
+            let mut j = i + 1;
+            while j < c.len() && c[j] != '"' {
+                j += if c[j] == '\\' { 2 } else { 1 };
+            }
+            let end = (j + 1).min(c.len());
+            out.extend(blanked(&c[i..end]));
+            i = end;
+        } else if c[i] == '\'' && (next == Some('\\') || c.get(i + 2) == Some(&'\'')) {
+            // A character literal ('"', '\''), not a lifetime.
+            let mut j = i + 1;
+            if c[j] == '\\' {
+                j += 2;
+            }
+            while j < c.len() && c[j] != '\'' {
+                j += 1;
+            }
+            let end = (j + 1).min(c.len());
+            out.extend(&c[i..end]);
+            i = end;
+        } else {
+            out.push(c[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// A literal with everything but its line breaks made spaces: no path inside it is code.
+fn blanked(literal: &[char]) -> impl Iterator<Item = char> + '_ {
+    literal.iter().map(|&c| if c == '\n' { '\n' } else { ' ' })
+}
+
+/// Whether `c` is part of an identifier.
+fn is_ident(c: Option<&char>) -> bool {
+    c.is_some_and(|c| c.is_alphanumeric() || *c == '_')
+}
+
+/// The identifier at the start of `text`.
+fn identifier(text: &str) -> &str {
+    let end = text
+        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .unwrap_or(text.len());
+    &text[..end]
+}
+
+/// The top-level modules that `code` names through `prefix` (`crate::` or `tiedarch::`),
+/// each with its line.
+fn named_modules(code: &str, prefix: &str) -> Vec<(String, usize)> {
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(at) = code[from..].find(prefix) {
+        let start = from + at;
+        from = start + prefix.len();
+        let before = code[..start].chars().next_back();
+        if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':' || c == '$') {
+            continue;
+        }
+        let line = code[..start].matches('\n').count() + 1;
+        let rest = &code[from..];
+        if let Some(group) = rest.strip_prefix('{') {
+            // `crate::{a::b, c}`: the first segment of every item at the group's top level.
+            let (mut depth, mut item_start) = (0usize, true);
+            for (i, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => break,
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => item_start = true,
+                    c if item_start && depth == 0 && (c.is_alphanumeric() || c == '_') => {
+                        out.push((identifier(&group[i..]).to_string(), line));
+                        item_start = false;
+                    }
+                    c if !c.is_whitespace() => item_start = false,
+                    _ => {}
+                }
+            }
+        } else {
+            let name = identifier(rest);
+            if !name.is_empty() {
+                out.push((name.to_string(), line));
+            }
+        }
+    }
+    out
+}
+
+/// The top-level module a file of `src/` belongs to, and whether the file is that module's
+/// own file (`src/<name>.rs` or `src/<name>/mod.rs`).
+fn top_module(src: &Path, file: &Path) -> (String, bool) {
+    let relative = file.strip_prefix(src).expect("a file under src/");
+    let parts: Vec<String> = relative
+        .iter()
+        .map(|p| p.to_string_lossy().into_owned())
+        .collect();
+    let top = parts[0].trim_end_matches(".rs").to_string();
+    let own = parts.len() == 1 || (parts.len() == 2 && parts[1] == "mod.rs");
+    (top, own)
+}
+
+/// Where a module's own file uses `super::` before any inline `mod`: that `super` is the
+/// crate root, and the path must be written `crate::` so that this check sees it.
+fn root_super(code: &str) -> Option<usize> {
+    for (i, line) in code.lines().enumerate() {
+        let t = line.trim_start();
+        let t = t.strip_prefix("pub ").unwrap_or(t);
+        if t.starts_with("mod ") && t.trim_end().ends_with('{') {
+            return None;
+        }
+        if line.contains("super::") {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+/// Every import of `src/` that goes up a layer, or from the core into a front end, or
+/// names a module no layer holds, as readable lines.
+fn violations(src: &Path) -> Vec<String> {
+    let front_end = front_end_start();
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    files.sort();
+    let mut found = Vec::new();
+    for file in &files {
+        if file == &src.join("lib.rs") {
+            continue;
+        }
+        let (top, own) = top_module(src, file);
+        let shown = file.display();
+        let Some(layer) = layer_of(&top) else {
+            found.push(format!(
+                "{shown}: module `{top}` is in no layer of tests/layers.rs"
+            ));
+            continue;
+        };
+        let code = without_comments(&fs::read_to_string(file).expect("a readable file"));
+        if own && let Some(line) = root_super(&code) {
+            found.push(format!(
+                "{shown}:{line}: `super::` from a top-level module: write `crate::`"
+            ));
+        }
+        let binary = matches!(top.as_str(), "main" | "cli");
+        let prefix = if binary { "tiedarch::" } else { "crate::" };
+        for (name, line) in named_modules(&code, prefix) {
+            let Some(other) = layer_of(&name) else {
+                found.push(format!(
+                    "{shown}:{line}: names `{name}`, which is in no layer of tests/layers.rs"
+                ));
+                continue;
+            };
+            if other > layer {
+                let why = if layer < front_end && other >= front_end {
+                    "a core module names a front end"
+                } else {
+                    "a lower layer names a higher one"
+                };
+                found.push(format!(
+                    "{shown}:{line}: `{top}` (layer {}) names `{name}` (layer {}): {why}",
+                    LAYERS[layer].0, LAYERS[other].0
+                ));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn every_layer_imports_only_its_own_and_lower_layers() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let found = violations(&src);
+    assert!(
+        found.is_empty(),
+        "imports against the layers:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn every_listed_module_exists_once() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut seen = BTreeSet::new();
+    for (_, modules) in LAYERS {
+        for m in *modules {
+            assert!(seen.insert(*m), "`{m}` is in two layers");
+            assert!(
+                src.join(format!("{m}.rs")).is_file() || src.join(m).is_dir(),
+                "`{m}` is listed in a layer but src/ has no such module"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_parser_sees_every_form_of_path() {
+    let code = without_comments(
+        "use crate::{error::Error, model::{self, Model}};\n\
+         // use crate::app::style;\n\
+         /// [`crate::render::scene`]\n\
+         let s = \"// not a comment\"; let q = '\"'; let x = crate::loads::MovingLoad::Strip;\n\
+         let r = r#\"crate::app \" // \"#; let y: crate::numerics::X<'_>;\n\
+         fn f() -> $crate::paper::X {}\n",
+    );
+    let names: Vec<String> = named_modules(&code, "crate::")
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    assert_eq!(names, ["error", "model", "loads", "numerics"]);
+}
