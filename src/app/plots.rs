@@ -6,14 +6,13 @@
 use super::curves;
 use super::load_choice::LoadChoice;
 use super::model_choice::{MassModel, label};
-use super::solver::{Command, DafPoint, History, Snapshot};
+use super::solver::{AccelerationView, Command, DafPoint, History, Snapshot};
 use super::style::{
     NATURAL_FREQUENCY_COLOUR, PHI2_COLOUR, PHI3_COLOUR, RESONANCE_COLOUR, STABILITY_LIMIT_FILL,
     acceleration_bands, colour32 as colour,
 };
 use super::{PlotTab, Response, TiedArchApp};
 use crate::analyses::bridge_code::{self, Member};
-use crate::analyses::spectrum::amplitude_spectrum;
 use eframe::egui;
 use egui_plot::{
     Axis, AxisHints, Corner, HLine, Legend, Line, LineStyle, Plot, PlotPoint, PlotUi, Points, Span,
@@ -120,10 +119,12 @@ fn series(h: &History, r: Response) -> &[f64] {
     }
 }
 
-fn acceleration(h: &History, r: Response) -> &[f64] {
+/// The acceleration view of the girder point nearest the response `r` (the crown's
+/// vertical acceleration is not recorded: the girder's midspan stands in for it).
+fn acceleration(snap: &Snapshot, r: Response) -> &AccelerationView {
     match r {
-        Response::GirderThreeQuarter => &h.girder_acc_075,
-        _ => &h.girder_acc_050,
+        Response::GirderThreeQuarter => &snap.accelerations[1],
+        _ => &snap.accelerations[0],
     }
 }
 
@@ -441,21 +442,9 @@ fn real_train_curve(p: &mut PlotUi, snap: &Snapshot, theta_max: f64) {
 
 fn spectrum_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
     let r = app.view.response;
-    let acc = acceleration(&snap.history, r);
-    let spectrum = if snap.dt > 0.0 && acc.len() >= 8 {
-        amplitude_spectrum(acc, snap.dt).ok()
-    } else {
-        None
-    };
+    let view = acceleration(snap, r);
+    let (filtered, band_hz) = (&view.low_passed, view.band_hz);
     let width = ui.available_width();
-    let band_hz = snap
-        .facts
-        .as_ref()
-        .map(|f| bridge_code::acceleration_band_hz(&f.vertical_frequencies_hz()));
-    let filtered = match band_hz {
-        Some(band) if snap.dt > 0.0 && acc.len() >= 8 => bridge_code::low_pass(acc, snap.dt, band),
-        _ => Vec::new(),
-    };
     let peak = filtered.iter().fold(0.0f64, |m, a| m.max(a.abs()));
     ui.horizontal(|ui| {
         Plot::new("acceleration")
@@ -483,7 +472,7 @@ fn spectrum_ui(ui: &mut egui::Ui, app: &TiedArchApp, snap: &Snapshot) {
                     .color(egui::Color32::LIGHT_BLUE),
                 );
             });
-        spectrum_plot(ui, snap, spectrum.as_ref());
+        spectrum_plot(ui, snap, view.spectrum.as_ref());
     });
 }
 

@@ -19,9 +19,11 @@
 
 use super::curves::{self, Curves};
 use super::load_choice::LoadChoice;
+use crate::analyses::bridge_code;
 use crate::analyses::dynamic_amplification::{self, Dafs};
 use crate::analyses::modal::Mode;
 use crate::analyses::passage::ModalFacts;
+use crate::analyses::spectrum::{AmplitudeSpectrum, amplitude_spectrum};
 use crate::analyses::sweep::Variant;
 use crate::bridge::prestressed::PrestressedBridge;
 use crate::bridge::responses::Sample;
@@ -214,6 +216,36 @@ pub struct CurveProgress {
     pub total: usize,
 }
 
+/// The spectrum tab's view of one girder point's acceleration record: computed on the
+/// worker thread when the record grows, so the UI thread only draws it.
+#[derive(Debug, Clone, Default)]
+pub struct AccelerationView {
+    /// The record's amplitude spectrum (None below 8 samples).
+    pub spectrum: Option<AmplitudeSpectrum>,
+    /// The record low-passed to [`Self::band_hz`] (empty without it).
+    pub low_passed: Vec<f64>,
+    /// The deck-acceleration band of EN 1990 A2 (max(30 Hz, 1.5 f1, f3)), where the
+    /// bridge's modal facts are known.
+    pub band_hz: Option<f64>,
+}
+
+impl AccelerationView {
+    /// The view of the record `samples` at time step `dt` with the band `band_hz`.
+    fn of(samples: &[f64], dt: f64, band_hz: Option<f64>) -> Self {
+        let usable = dt > 0.0 && samples.len() >= 8;
+        Self {
+            spectrum: usable
+                .then(|| amplitude_spectrum(samples, dt).ok())
+                .flatten(),
+            low_passed: match band_hz {
+                Some(band) if usable => bridge_code::low_pass(samples, dt, band),
+                _ => Vec::new(),
+            },
+            band_hz,
+        }
+    }
+}
+
 /// An immutable picture of the solver's state, published after changes.
 #[derive(Debug, Clone)]
 pub struct Snapshot {
@@ -259,6 +291,9 @@ pub struct Snapshot {
     pub cable_axial: Arc<Vec<f64>>,
     /// The run's history.
     pub history: Arc<History>,
+    /// The acceleration records' spectra and low-passed records, girder at 0.5 L and
+    /// 0.75 L, of [`Self::history`].
+    pub accelerations: Arc<[AccelerationView; 2]>,
     /// The quasi-static reference of the same passage, over the same times.
     pub reference: Arc<History>,
     /// The running DAF of each hanger's force increment.
@@ -310,6 +345,7 @@ impl Snapshot {
         self.beam_axial = empty.beam_axial;
         self.cable_axial = empty.cable_axial;
         self.history = empty.history;
+        self.accelerations = empty.accelerations;
         self.reference = empty.reference;
         self.hanger_daf = empty.hanger_daf;
         self.inertial = empty.inertial;
@@ -339,6 +375,7 @@ impl Snapshot {
             beam_axial: Arc::new(Vec::new()),
             cable_axial: Arc::new(Vec::new()),
             history: Arc::new(History::default()),
+            accelerations: Arc::default(),
             reference: Arc::new(History::default()),
             hanger_daf: Arc::new(Vec::new()),
             daf_curve: Arc::new(Vec::new()),
@@ -1319,6 +1356,17 @@ impl Worker {
             s.displacement = Arc::new(state.displacement);
             s.history = Arc::new(run.history.clone());
             s.reference = Arc::clone(&run.reference);
+            // A few FFTs of the record per publication (at most 60 a second), here rather
+            // than in every frame of the UI.
+            let band_hz = s
+                .facts
+                .as_ref()
+                .map(|f| bridge_code::acceleration_band_hz(&f.vertical_frequencies_hz()));
+            let h = &s.history;
+            s.accelerations = Arc::new(
+                [&h.girder_acc_050, &h.girder_acc_075]
+                    .map(|a| AccelerationView::of(a, s.dt, band_hz)),
+            );
         }
         let s = &mut self.snapshot;
         s.serial += 1;
