@@ -7,6 +7,7 @@ pub mod analyses;
 pub mod assembly;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod atomic_file;
+pub mod csv_text;
 pub mod elements;
 pub mod error;
 pub mod fonts;
@@ -14,6 +15,8 @@ pub mod loads;
 pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod paper;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod progress;
 pub mod scenario;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod shard;

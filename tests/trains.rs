@@ -368,7 +368,7 @@ fn envelope_on_the_beam() {
         ..spec
     };
     let err = envelope::run(&v, &bad, &|| {}, &|| false).unwrap_err();
-    assert!(err.to_string().contains("--kmh"), "{err}");
+    assert!(err.to_string().contains("`speeds_mps`"), "{err}");
 }
 
 #[test]

@@ -291,7 +291,7 @@ pub fn run_point(
 pub fn check_spec(spec: &EnvelopeSpec) -> Result<(), InputError> {
     if spec.trains.is_empty() {
         return Err(InputError::invalid(
-            "--trains",
+            "trains",
             "none",
             "hslm-a, lm71, or a TOML file of [[axle]] tables",
         ));
@@ -302,17 +302,21 @@ pub fn check_spec(spec: &EnvelopeSpec) -> Result<(), InputError> {
         .find(|v| !(v.is_finite() && **v > 0.0))
     {
         return Err(InputError::invalid(
-            "--kmh",
+            "speeds_mps",
             v * 3.6,
             "speeds greater than 0 km/h",
         ));
     }
     if spec.speeds_mps.is_empty() {
-        return Err(InputError::invalid("--kmh", "none", "at least one speed"));
+        return Err(InputError::invalid(
+            "speeds_mps",
+            "none",
+            "at least one speed",
+        ));
     }
     if !(spec.line_speed_mps.is_finite() && spec.line_speed_mps > 0.0) {
         return Err(InputError::invalid(
-            "--line-speed",
+            "line_speed_mps",
             spec.line_speed_mps * 3.6,
             "a speed greater than 0 km/h",
         ));
@@ -580,11 +584,17 @@ fn checks(points: &[Point], members: &[MemberCode]) -> Vec<Check> {
     out
 }
 
-/// The CSV header of [`csv_line`].
+/// The CSV header of [`csv`].
 pub const CSV_HEADER: &str = "train,speed_mps,kmh,status,daf_girder_u3_0.50,daf_girder_m2_max,daf_arch_m2_max,daf_hanger_dn_max,daf_hanger_n_max,daf_hanger_n_per_hanger_max,daf_hanger_dn_per_hanger_max,girder_u3_mid_m,girder_m2_nm,arch_m2_nm,hanger_dn_n,acceleration_mps2,acceleration_unfiltered_mps2,steps,dt_s,wall_s";
 
-/// One CSV line of a point.
-pub fn csv_line(p: &Point) -> String {
+/// Every point and then the envelope as CSV, one line each under [`CSV_HEADER`].
+pub fn csv(e: &Envelope) -> String {
+    let points = e.points.iter().chain(&e.envelope);
+    crate::csv_text::text(CSV_HEADER, points.map(csv_fields))
+}
+
+/// The CSV fields of a point.
+fn csv_fields(p: &Point) -> Vec<String> {
     let m = &p.dynamic;
     let d = &p.daf;
     let dafs = p
@@ -617,168 +627,5 @@ pub fn csv_line(p: &Point) -> String {
         format!("{:.6}", p.dt_s),
         format!("{:.4}", p.wall_s),
     ];
-    [&head[..], &dafs, &maxima, &tail].concat().join(",")
+    [&head[..], &dafs, &maxima, &tail].concat()
 }
-
-/// The envelope as an SVG figure: above, the filtered deck acceleration of every train
-/// against speed with the two limits; below, the girder-moment DAF with Φ2 of the girder
-/// and the real-train factor 1 + φ' + φ''/2; the trains' first-mode resonance speeds
-/// (i = 1 … 3) as ticks, the cancellation speeds as dashed lines.
-pub fn svg(e: &Envelope) -> String {
-    let (w, h) = (900.0, 640.0);
-    let (left, right) = (70.0, 150.0);
-    let panels = [(40.0, 280.0), (350.0, 590.0)];
-    let (lo, hi) = range(&e.envelope.iter().map(|p| p.kmh).collect::<Vec<_>>());
-    let x = |kmh: f64| left + (kmh - lo) / (hi - lo).max(1e-9) * (w - left - right);
-    let trains: Vec<&str> = {
-        let mut t: Vec<&str> = Vec::new();
-        for p in &e.points {
-            if !t.contains(&p.train.as_str()) {
-                t.push(&p.train);
-            }
-        }
-        t
-    };
-    let colour = |i: usize| format!("hsl({},70%,42%)", (i * 36) % 360);
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    );
-    let acc_top = e
-        .envelope
-        .iter()
-        .map(|p| p.acceleration_mps2)
-        .filter(|a| a.is_finite())
-        .fold(DIRECT_LIMIT_PLOT, f64::max)
-        * 1.1;
-    let daf = |p: &Point| p.daf.girder_m2_max;
-    let phi = e.members.first();
-    let daf_top = e
-        .envelope
-        .iter()
-        .filter_map(daf)
-        .chain(phi.map(|m| m.phi2.max(m.real_train.careful)))
-        .fold(1.0, f64::max)
-        * 1.1;
-    let series: [(&str, f64, &Value); 2] = [
-        (
-            "deck acceleration [m/s²], filtered",
-            acc_top,
-            &|p: &Point| Some(p.acceleration_mps2).filter(|a| a.is_finite()),
-        ),
-        ("DAF of the girder moment", daf_top, &daf),
-    ];
-    for (k, ((top, bottom), (label, ymax, value))) in panels.iter().zip(series).enumerate() {
-        let y = |v: f64| bottom - v / ymax * (bottom - top);
-        out += &format!(
-            "<rect x=\"{left}\" y=\"{top}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n<text x=\"{left}\" y=\"{}\">{label}</text>\n",
-            w - left - right,
-            bottom - top,
-            top - 8.0
-        );
-        for i in 0..=5 {
-            let v = ymax * i as f64 / 5.0;
-            out += &format!(
-                "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v:.2}</text>\n",
-                left - 6.0,
-                y(v) + 4.0
-            );
-        }
-        let step = ((hi - lo) / 8.0 / 10.0).ceil().max(1.0) * 10.0;
-        let mut t = (lo / step).ceil() * step;
-        while t <= hi + 1e-9 {
-            out += &format!(
-                "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{t:.0}</text>\n",
-                x(t),
-                bottom + 16.0
-            );
-            t += step;
-        }
-        for c in &e.cancellations {
-            out += &format!(
-                "<line x1=\"{0:.1}\" x2=\"{0:.1}\" y1=\"{top}\" y2=\"{bottom}\" stroke=\"#999\" stroke-dasharray=\"6 4\"/>\n",
-                x(c.kmh)
-            );
-        }
-        let mut hline = |v: f64, text: &str| {
-            let (x2, yv, tx, ty) = (w - right, y(v), w - right + 6.0, y(v) + 4.0);
-            out += &format!(
-                "<line x1=\"{left}\" x2=\"{x2}\" y1=\"{yv:.1}\" y2=\"{yv:.1}\" stroke=\"black\" stroke-dasharray=\"2 3\"/>\n<text x=\"{tx}\" y=\"{ty:.1}\">{text}</text>\n"
-            );
-        };
-        if k == 0 {
-            hline(bridge_code::BALLASTED_LIMIT, "3.5 ballasted");
-            hline(bridge_code::DIRECT_FASTENING_LIMIT, "5 direct fastening");
-        } else if let Some(m) = phi {
-            hline(m.phi2, &format!("Φ2 = {:.3}", m.phi2));
-            hline(
-                m.real_train.careful,
-                &format!("1+φ'+φ''/2 = {:.3}", m.real_train.careful),
-            );
-        }
-        let mut polyline = |points: Vec<(f64, f64)>, stroke: &str, width: f64| {
-            let p: Vec<String> = points
-                .iter()
-                .map(|(a, b)| format!("{:.1},{:.1}", x(*a), y(*b)))
-                .collect();
-            out += &format!(
-                "<polyline fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{width}\" points=\"{}\"/>\n",
-                p.join(" ")
-            );
-        };
-        for (i, name) in trains.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = e
-                .points
-                .iter()
-                .filter(|p| p.train == *name)
-                .filter_map(|p| value(p).map(|v| (p.kmh, v)))
-                .collect();
-            polyline(pts, &colour(i), 1.2);
-        }
-        polyline(
-            e.envelope
-                .iter()
-                .filter_map(|p| value(p).map(|v| (p.kmh, v)))
-                .collect(),
-            "black",
-            2.5,
-        );
-        out += &format!(
-            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">speed [km/h]</text>\n",
-            left + 0.5 * (w - left - right),
-            bottom + 32.0
-        );
-    }
-    let f1 = e.vertical_hz.first().copied().unwrap_or(0.0);
-    for (i, name) in trains.iter().enumerate() {
-        let (top, _) = panels[0];
-        out += &format!(
-            "<text x=\"{}\" y=\"{}\" fill=\"{}\">{name}</text>\n",
-            w - right + 6.0,
-            top + 70.0 + 15.0 * i as f64,
-            colour(i)
-        );
-        if let Some((_, r)) = e.resonances.iter().find(|(t, _)| t == name) {
-            for s in r.iter().filter(|s| s.frequency_hz == f1) {
-                out += &format!(
-                    "<line x1=\"{0:.1}\" x2=\"{0:.1}\" y1=\"{top}\" y2=\"{1}\" stroke=\"{2}\" stroke-width=\"2\"/>\n",
-                    x(s.kmh),
-                    top + 10.0,
-                    colour(i)
-                );
-            }
-        }
-    }
-    out += &format!(
-        "<text x=\"{left}\" y=\"{}\">{} ({}); ticks: resonance v = f1·D/i at f1 = {f1:.3} Hz; dashed: cancellation 2·f1·L/(2i−1)</text>\n</svg>\n",
-        h - 8.0,
-        e.scenario,
-        e.model
-    );
-    out
-}
-
-/// What a panel of [`svg`] draws of a point.
-type Value = dyn Fn(&Point) -> Option<f64>;
-
-/// The acceleration panel shows at least the direct-fastening limit.
-const DIRECT_LIMIT_PLOT: f64 = bridge_code::DIRECT_FASTENING_LIMIT;

@@ -456,23 +456,21 @@ pub const HISTORY_CSV_HEADER: &str = "t_s,front_m,girder_u3_0.50_m,girder_u3_0.7
 /// The time histories of a passage as CSV, with the quasi-static reference beside each row
 /// (empty where it has none): `tiedarch run --history` and the browser's CSV download.
 pub fn history_csv(history: &[Sample], reference: &[Sample]) -> String {
-    let mut text = format!("{HISTORY_CSV_HEADER}\n");
-    for (i, s) in history.iter().enumerate() {
+    let rows = history.iter().enumerate().map(|(i, s)| {
         let r = reference.get(i);
         let st = |f: &dyn Fn(&Sample) -> f64| r.map_or(String::new(), |r| format!("{:.9e}", f(r)));
-        text.push_str(&format!(
-            "{:.6},{:.4},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{}\n",
-            s.time,
-            s.front,
-            s.girder_u3_050,
-            s.girder_u3_075,
-            s.girder_a3_050,
-            s.girder_a3_075,
-            s.arch_u3_crown,
+        [
+            format!("{:.6}", s.time),
+            format!("{:.4}", s.front),
+            format!("{:.9e}", s.girder_u3_050),
+            format!("{:.9e}", s.girder_u3_075),
+            format!("{:.9e}", s.girder_a3_050),
+            format!("{:.9e}", s.girder_a3_075),
+            format!("{:.9e}", s.arch_u3_crown),
             st(&|x| x.girder_u3_050),
             st(&|x| x.girder_u3_075),
-            st(&|x| x.arch_u3_crown)
-        ));
-    }
-    text
+            st(&|x| x.arch_u3_crown),
+        ]
+    });
+    crate::csv_text::text(HISTORY_CSV_HEADER, rows)
 }

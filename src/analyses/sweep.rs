@@ -58,7 +58,7 @@ impl Variant {
         let c = match speed {
             Speed::Theta(t) => {
                 let s = scale.ok_or_else(|| {
-                    InputError::invalid("--theta", t, "a tied-arch scenario (ϑ of eq. 13 needs the hangers); use --speed, --kmh or --alpha")
+                    InputError::invalid("theta", t, "a tied-arch scenario (ϑ of eq. 13 needs the hangers); otherwise a speed in m/s or km/h, or α")
                 })?;
                 t * s
             }
@@ -107,7 +107,7 @@ impl Case {
         let lp_ratio = self.lp_ratio.unwrap_or(scenario.load.lp_ratio);
         if !(lp_ratio.is_finite() && lp_ratio > 0.0 && lp_ratio <= 10.0) {
             return Err(InputError::invalid(
-                "--lp-ratio",
+                "lp_ratio",
                 lp_ratio,
                 "a number greater than 0 and at most 10",
             )
@@ -401,11 +401,16 @@ impl CaseRun {
     }
 }
 
-/// The CSV header of [`csv_line`].
+/// The CSV header of [`csv`].
 pub const CSV_HEADER: &str = "scenario,sets,model,theta,speed_mps,kmh,lp_ratio,alpha,status,daf_girder_u3_0.50,daf_girder_u3_0.75,daf_arch_u3_crown,daf_girder_m2_max,daf_girder_n_max,daf_arch_m2_max,daf_arch_n_max,daf_hanger_n_max,daf_hanger_dn_max,daf_hanger_n_per_hanger_max,daf_hanger_dn_per_hanger_max,steps,dt_s,wall_s,method,modes";
 
-/// One CSV line of a row (empty fields where a value is missing).
-pub fn csv_line(r: &Row) -> String {
+/// The rows as CSV, one line each under [`CSV_HEADER`].
+pub fn csv(rows: &[Row]) -> String {
+    crate::csv_text::text(CSV_HEADER, rows.iter().map(csv_fields))
+}
+
+/// The CSV fields of a row (empty where a value is missing).
+fn csv_fields(r: &Row) -> [String; 25] {
     let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6}"));
     let d = &r.daf;
     [
@@ -435,5 +440,4 @@ pub fn csv_line(r: &Row) -> String {
         r.method.to_string(),
         r.modes.map_or(String::new(), |m| m.to_string()),
     ]
-    .join(",")
 }

@@ -46,21 +46,26 @@ impl Terms {
     }
 }
 
-/// The moving-load models: the paper's three and the consistent moving mass.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The moving-load models: the paper's three and the consistent moving mass. The serde
+/// and command-line names are [`MassModel::name`]'s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum MassModel {
     /// Moving force: weight only.
     #[serde(rename = "mfm")]
+    #[value(name = "mfm")]
     Mfm,
     /// Standard analysis: weight, standard inertia, mass flux.
     #[serde(rename = "sa")]
+    #[value(name = "sa")]
     Sa,
     /// The paper's non-standard analysis: all six terms.
     #[serde(rename = "nsa")]
+    #[value(name = "nsa")]
     Nsa,
     /// The consistent moving mass (spec "A fourth model"): weight, standard inertia,
     /// Coriolis and centripetal, no ∂λ/∂t terms.
     #[serde(rename = "nsa-c")]
+    #[value(name = "nsa-c")]
     NsaC,
 }
 
@@ -115,13 +120,6 @@ impl MassModel {
             Self::Nsa => "nsa",
             Self::NsaC => "nsa-c",
         }
-    }
-
-    /// Parses a command-line name.
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == name.trim().to_ascii_lowercase())
     }
 }
 

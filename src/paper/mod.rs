@@ -407,39 +407,27 @@ fn compute(
             let _ = sweep::prepare(v, cases.iter().map(|c| (c, None)));
         }
     });
-    let bar = if progress {
-        let bar = indicatif::ProgressBar::new(todo.len() as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} passages, {elapsed} elapsed, eta {eta} {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = crate::progress::Progress::new(
+        todo.len(),
+        progress,
+        Some("{bar:40} {pos}/{len} passages, {elapsed} elapsed, eta {eta} {msg}"),
+    );
     // Longest first: the full-tangent and slow passages do not end up alone at the end.
     todo.sort_by(|a, b| {
         let w = |j: &Job| (j.solver == Integration::Nonlinear, -(j.theta * 1e3) as i64);
         w(&b.0).cmp(&w(&a.0))
     });
-    let done: Vec<Outcome> = todo
-        .par_iter()
-        .map(|(job, key, file)| {
-            let o = match &variants[&job.sets] {
-                Ok(v) => outcome(job, key.clone(), v),
-                Err(e) => Err(e.clone()),
-            }
-            .unwrap_or_else(|e| failed(job, key.clone(), &e));
-            if let Ok(text) = serde_json::to_string(&o) {
-                let _ = write_atomically(file, text);
-            }
-            bar.inc(1);
-            o
-        })
-        .collect();
-    bar.finish_and_clear();
+    let done: Vec<Outcome> = bar.map(&todo, |(job, key, file)| {
+        let o = match &variants[&job.sets] {
+            Ok(v) => outcome(job, key.clone(), v),
+            Err(e) => Err(e.clone()),
+        }
+        .unwrap_or_else(|e| failed(job, key.clone(), &e));
+        if let Ok(text) = serde_json::to_string(&o) {
+            let _ = write_atomically(file, text);
+        }
+        o
+    });
     (variants, done)
 }
 

@@ -6,7 +6,6 @@ use crate::atomic_file::{write_atomically, write_atomically_with};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// The font every text is drawn with (DejaVu Sans, committed with its licence).
@@ -471,36 +470,41 @@ impl Figure {
                 .map_err(|e| std::io::Error::other(e.to_string()))
         })
         .map_err(|e| format!("{}: {e}", png.display()))?;
-        let mut text = String::new();
-        draw_figure(
-            SVGBackend::with_string(&mut text, size).into_drawing_area(),
-            self,
-        )
-        .map_err(|e| format!("{}: {e}", svg.display()))?;
+        let text = self.svg().map_err(|e| format!("{}: {e}", svg.display()))?;
         write_atomically(&svg, text).map_err(|e| format!("{}: {e}", svg.display()))?;
         let csv = dir.join(format!("{}.csv", self.stem));
         write_atomically(&csv, self.csv()).map_err(|e| format!("{}: {e}", csv.display()))
     }
 
+    /// The figure as SVG text.
+    pub fn svg(&self) -> Result<String, String> {
+        let mut text = String::new();
+        draw_figure(
+            SVGBackend::with_string(&mut text, self.size()).into_drawing_area(),
+            self,
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(text)
+    }
+
     /// Every plotted point, one line each: panel, series, x, y (the panel's axis labels
-    /// name the units).
+    /// name the units); every label quoted.
     pub fn csv(&self) -> String {
-        let mut out = String::from("panel,x_label,y_label,series,x,y\n");
-        let q = |t: &str| format!("\"{}\"", t.replace('"', "'"));
-        for p in &self.panels {
-            for s in &p.series {
-                for (x, y) in &s.points {
-                    let _ = writeln!(
-                        out,
-                        "{},{},{},{},{x},{y}",
-                        q(&p.title),
-                        q(&p.x_label),
-                        q(&p.y_label),
-                        q(&s.label)
-                    );
-                }
-            }
-        }
-        out
+        let rows = self.panels.iter().flat_map(|p| {
+            p.series.iter().flat_map(move |s| {
+                s.points.iter().map(move |(x, y)| {
+                    [
+                        p.title.clone(),
+                        p.x_label.clone(),
+                        p.y_label.clone(),
+                        s.label.clone(),
+                        x.to_string(),
+                        y.to_string(),
+                    ]
+                })
+            })
+        });
+        let header = "panel,x_label,y_label,series,x,y";
+        crate::csv_text::text_with(header, csv::QuoteStyle::NonNumeric, rows)
     }
 }
