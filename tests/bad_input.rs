@@ -276,3 +276,55 @@ fn issue14_the_largest_mesh_counts_ran_for_minutes() {
         ],
     );
 }
+
+/// Issue 15: a value outside a flag's choices is one line naming the flag, the value and
+/// the choices (clap's own report was four lines), and the choices keep their spellings:
+/// any case, blanks around list items.
+#[test]
+fn issue15_choices_are_reported_on_one_line_and_keep_their_spellings() {
+    rejects(
+        &words("run --theta 0.38 --integration spam"),
+        &[
+            "`--integration`",
+            "`spam`",
+            "one of reduced, linearised, nonlinear",
+        ],
+    );
+    rejects(
+        &words("envelope --model x --kmh 200"),
+        &["`--model`", "`x`", "one of mfm, sa, nsa, nsa-c"],
+    );
+    let (code, stdout, stderr) = tiedarch(&[
+        "sweep",
+        "--scenario",
+        "beam",
+        "--models",
+        "MFM, nsa-c",
+        "--kmh",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let rows: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let models: Vec<&str> = rows
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["model"].as_str().unwrap())
+        .collect();
+    assert_eq!(models, ["mfm", "nsa-c"]);
+}
+
+/// Issue 15: the core's errors name its fields (`theta`, `lp_ratio`); the CLI names the
+/// flags the user gave.
+#[test]
+fn issue15_core_field_errors_name_the_flags() {
+    rejects(
+        &words("sweep --scenario beam --theta 0.3 --models mfm"),
+        &["`--theta`", "0.3", "a tied-arch scenario"],
+    );
+    rejects(
+        &words("run --scenario beam --alpha 0.3 --lp-ratio 20"),
+        &["`--lp-ratio`", "20", "at most 10"],
+    );
+}
