@@ -180,6 +180,10 @@ macro_rules! mesh {
 
 type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
 
+/// A chart of f64 x against `Y`.
+type Chart<'a, DB, Y> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
@@ -346,30 +350,7 @@ where
             }
         }
         if !s.label.is_empty() {
-            let mark = s.mark;
-            let line = match mark {
-                Mark::DivergedCrosses => 0,
-                Mark::Dashed => 8,
-                _ => 20,
-            };
-            let dot = match mark {
-                Mark::Line | Mark::Dashed | Mark::DivergedCrosses => 0,
-                _ => 3,
-            };
-            let cross = if mark == Mark::DivergedCrosses { 5 } else { 0 };
-            chart
-                .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), style))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (line, 0)], colour.stroke_width(2))
-                        + Circle::new((10, 0), dot, colour.filled())
-                        + Cross::new(
-                            (10, 0),
-                            cross,
-                            colour.stroke_width(if cross > 0 { 2 } else { 0 }),
-                        )
-                });
+            legend_entry(chart, s)?;
         }
     }
     if p.series.iter().any(|s| !s.label.is_empty()) {
@@ -389,38 +370,79 @@ where
         && k.is_finite()
         && *k > 0.0
     {
-        {
-            // The α axis along the top edge: ticks at nice α values.
-            let area = chart.plotting_area();
-            let font = (FONT, 13).into_font();
-            let black = RGBColor(40, 40, 40);
-            area.draw(&PathElement::new(
-                vec![(x0, y1), (x1, y1)],
-                black.stroke_width(1),
-            ))?;
-            for a in nice_ticks(x0 * k, x1 * k) {
-                let x = a / k;
-                area.draw(
-                    &(EmptyElement::at((x, y0))
-                        + PathElement::new(vec![(0, 0), (0, -6)], black.stroke_width(1))
-                        + Text::new(
-                            format!("{a}"),
-                            (-8, 22),
-                            font.clone().color(&RGBColor(120, 60, 0)),
-                        )),
-                )?;
-            }
-            area.draw(
-                &(EmptyElement::at((x0, y0))
-                    + Text::new(
-                        format!("{label}:"),
-                        (-58, 22),
-                        font.color(&RGBColor(120, 60, 0)),
-                    )),
-            )?;
-        }
+        draw_secondary_x(chart, label, *k, [x0, x1, y0, y1])?;
     }
     Ok(())
+}
+
+/// The legend entry of a series: its line, dot or cross and its label.
+fn legend_entry<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64>>(
+    chart: &mut Chart<'a, DB, Y>,
+    s: &Series,
+) -> DrawResult<DB::ErrorType> {
+    let (mark, colour) = (s.mark, s.colour);
+    let line = match mark {
+        Mark::DivergedCrosses => 0,
+        Mark::Dashed => 8,
+        _ => 20,
+    };
+    let dot = match mark {
+        Mark::Line | Mark::Dashed | Mark::DivergedCrosses => 0,
+        _ => 3,
+    };
+    let cross = if mark == Mark::DivergedCrosses { 5 } else { 0 };
+    let style = colour.stroke_width(s.width);
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), style))?
+        .label(s.label.clone())
+        .legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (line, 0)], colour.stroke_width(2))
+                + Circle::new((10, 0), dot, colour.filled())
+                + Cross::new(
+                    (10, 0),
+                    cross,
+                    colour.stroke_width(if cross > 0 { 2 } else { 0 }),
+                )
+        });
+    Ok(())
+}
+
+/// The secondary x axis (x2 = k · x, e.g. α) along the top edge: ticks at nice values of
+/// x2, labelled `label`.
+fn draw_secondary_x<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64>>(
+    chart: &Chart<'a, DB, Y>,
+    label: &str,
+    k: f64,
+    [x0, x1, y0, y1]: [f64; 4],
+) -> DrawResult<DB::ErrorType> {
+    let area = chart.plotting_area();
+    let font = (FONT, 13).into_font();
+    let black = RGBColor(40, 40, 40);
+    area.draw(&PathElement::new(
+        vec![(x0, y1), (x1, y1)],
+        black.stroke_width(1),
+    ))?;
+    for a in nice_ticks(x0 * k, x1 * k) {
+        let x = a / k;
+        area.draw(
+            &(EmptyElement::at((x, y0))
+                + PathElement::new(vec![(0, 0), (0, -6)], black.stroke_width(1))
+                + Text::new(
+                    format!("{a}"),
+                    (-8, 22),
+                    font.clone().color(&RGBColor(120, 60, 0)),
+                )),
+        )?;
+    }
+    area.draw(
+        &(EmptyElement::at((x0, y0))
+            + Text::new(
+                format!("{label}:"),
+                (-58, 22),
+                font.color(&RGBColor(120, 60, 0)),
+            )),
+    )
 }
 
 fn draw_figure<DB: DrawingBackend>(
