@@ -10,6 +10,7 @@ pub mod assembly;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod atomic_file;
 pub mod bridge;
+pub mod csv_text;
 pub mod elements;
 pub mod error;
 pub mod fonts;
@@ -18,6 +19,8 @@ pub mod model;
 pub mod numerics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod paper;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod progress;
 pub mod scenario;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod shard;

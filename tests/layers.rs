@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 /// layers below it. Every top-level module of `src/` (a `src/<name>.rs` or a `src/<name>/`)
 /// must be in exactly one.
 const LAYERS: &[(&str, &[&str])] = &[
-    // Errors as values, and the atomic file writes every output goes through.
-    ("foundation", &["error", "atomic_file"]),
+    // Errors as values, the atomic file writes every output goes through, and CSV text.
+    ("foundation", &["error", "atomic_file", "csv_text"]),
     // The input: scenarios, their keys and derived properties.
     ("scenario", &["scenario"]),
     // Pure element kernels.
@@ -34,8 +34,9 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("solvers", &["solvers"]),
     // Modes, passages and their DAFs, sweeps, envelopes, the code check, spectra.
     ("analyses", &["analyses"]),
-    // Studies and their split into shards.
-    ("studies", &["study", "shard"]),
+    // Studies, their split into shards, and running many cases in parallel with a
+    // progress bar and Ctrl-C.
+    ("studies", &["study", "shard", "progress"]),
     // Front ends from here up: nothing below may name them.
     ("fonts", &["fonts"]),
     ("paper and renderer", &["paper", "render"]),
