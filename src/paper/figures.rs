@@ -3,7 +3,9 @@
 //! εF, m) is the shade and the marker; a diverged passage is a cross on the panel's floor.
 
 use super::plot::{Figure, Mark, Panel, Series, model_colour, model_label, shade};
-use super::{Integration, Job, Options, Outcome, Results};
+use super::report::PAPER_RESONANCE;
+use super::{Integration, Job, Options, Outcome, Results, Trace};
+use crate::analyses::dynamic_amplification::Distributions;
 use crate::analyses::spectrum;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
@@ -85,7 +87,7 @@ impl Plan {
                 param_thetas: (0..7)
                     .map(|i| ((0.38 + 0.38 * f64::from(i)) * 100.0).round() / 100.0)
                     .collect(),
-                fig6_thetas: vec![0.76, 1.102, 1.235, 2.28, 2.66],
+                fig6_thetas: vec![0.76, PAPER_RESONANCE[0], PAPER_RESONANCE[1], 2.28, 2.66],
                 high_thetas: vec![0.57, 1.71, 2.28, 2.66],
                 lps: vec![0.25, 0.5, 0.75, 1.0],
                 eps_f: vec![0.05, 0.10, 0.15, 0.20],
@@ -114,6 +116,14 @@ impl Plan {
             1.0,
             self.solver,
         )
+    }
+
+    /// The value of one of the mesh overrides (`key=value`, the quick run's), or `-`.
+    pub fn mesh_value(&self, key: &str) -> &str {
+        self.mesh
+            .iter()
+            .find_map(|s| s.strip_prefix(key)?.strip_prefix('='))
+            .unwrap_or("-")
     }
 
     /// A Figs. 13-14 passage (the paper's εF = 0.15, εA = 1.5).
@@ -178,10 +188,12 @@ type JobOf<'a> = Box<dyn Fn(MassModel, f64) -> Job + 'a>;
 /// A parameter value and its passages.
 type ParameterValue<'a> = (String, JobOf<'a>);
 /// A distribution of an outcome along a member.
-type Points = fn(&Outcome) -> Vec<(f64, f64)>;
+type Points<'a> = &'a dyn Fn(&Outcome) -> Vec<(f64, f64)>;
+/// A column of a distribution figure: its quantity, y label, marks and points.
+type Column<'a> = (&'a str, &'a str, Mark, Points<'a>);
 
 /// What a figure plots of an outcome.
-type Value = fn(&Outcome) -> Option<f64>;
+pub(super) type Value = fn(&Outcome) -> Option<f64>;
 
 /// A DAF curve over ϑ: the stable points and the ϑ of the diverged ones (and of those
 /// past the moving mass's stability limit, not run).
@@ -290,33 +302,40 @@ fn alpha_per_theta(r: &Results, job: &Job) -> f64 {
         .map_or(f64::NAN, |o| o.alpha / o.theta)
 }
 
-fn daf050(o: &Outcome) -> Option<f64> {
+/// The DAF of the girder displacement at midspan.
+pub(super) fn daf050(o: &Outcome) -> Option<f64> {
     o.daf.girder_u3_050
 }
-fn daf075(o: &Outcome) -> Option<f64> {
+/// The DAF of the girder displacement at X1/L = 0.75.
+pub(super) fn daf075(o: &Outcome) -> Option<f64> {
     o.daf.girder_u3_075
 }
-fn crown(o: &Outcome) -> Option<f64> {
+/// The DAF of the arch crown displacement.
+pub(super) fn crown(o: &Outcome) -> Option<f64> {
     o.daf.arch_u3_crown
 }
-fn girder_m2(o: &Outcome) -> Option<f64> {
+/// The largest DAF of the girder M2.
+pub(super) fn girder_m2(o: &Outcome) -> Option<f64> {
     o.daf.girder_m2_max
 }
-fn girder_n(o: &Outcome) -> Option<f64> {
+/// The largest DAF of the girder N.
+pub(super) fn girder_n(o: &Outcome) -> Option<f64> {
     o.daf.girder_n_max
 }
-fn arch_m2(o: &Outcome) -> Option<f64> {
+/// The largest DAF of the arch M2.
+pub(super) fn arch_m2(o: &Outcome) -> Option<f64> {
     o.daf.arch_m2_max
 }
-fn arch_n(o: &Outcome) -> Option<f64> {
+/// The largest DAF of the arch N.
+pub(super) fn arch_n(o: &Outcome) -> Option<f64> {
     o.daf.arch_n_max
 }
 /// The largest per-hanger DAF on the total force (the paper's Φ^SH of Figs. 9 and 13).
-fn hanger_total(o: &Outcome) -> Option<f64> {
+pub(super) fn hanger_total(o: &Outcome) -> Option<f64> {
     o.daf.hanger_n_per_hanger_max
 }
 /// The largest per-hanger DAF on the force increment.
-fn hanger_increment(o: &Outcome) -> Option<f64> {
+pub(super) fn hanger_increment(o: &Outcome) -> Option<f64> {
     o.daf.hanger_dn_per_hanger_max
 }
 
@@ -464,8 +483,8 @@ fn fig5(r: &Results, plan: &Plan) -> Figure {
             );
         }
         p.vlines = vec![
-            (1.102, "paper NSA res.".into()),
-            (1.235, "paper MFM res.".into()),
+            (PAPER_RESONANCE[0], "paper NSA res.".into()),
+            (PAPER_RESONANCE[1], "paper MFM res.".into()),
         ];
         p.notes.push(plan.caption());
         p.notes
@@ -512,88 +531,7 @@ fn fig6(r: &Results, plan: &Plan) -> Figure {
                 continue;
             };
             let Some(tr) = &o.trace else { continue };
-            let name = m.name();
-            let label = model_label(name).to_string();
-            let colour = model_colour(name);
-            let mut d: Vec<(f64, f64)> =
-                tr.t.iter()
-                    .zip(&tr.u075)
-                    .map(|(t, u)| (*t, u * 1e3))
-                    .collect();
-            let mut a: Vec<(f64, f64)> = tr.t.iter().zip(&tr.a075).map(|(t, a)| (*t, *a)).collect();
-            if o.unstable {
-                for panel in [&mut disp, &mut acc, &mut fft] {
-                    panel
-                        .notes
-                        .push(format!("{label}: past the stability limit, not run"));
-                }
-                continue;
-            }
-            if o.diverged {
-                let at = o.diverged_at_s.unwrap_or(f64::NAN);
-                let peak = d.iter().map(|q| q.1.abs()).fold(0.0, f64::max);
-                disp.notes.push(format!(
-                    "{label} diverged at t = {at:.2} s (|U3| reached {peak:.0} mm)"
-                ));
-                acc.notes.push(format!("{label} diverged at t = {at:.2} s"));
-                fft.notes
-                    .push(format!("{label}: no spectrum (diverged at t = {at:.2} s)"));
-                // The last point where the run stopped, marked.
-                if let Some(last) = d.last().copied() {
-                    disp.series.push(Series::new(
-                        format!("{label}: diverged here"),
-                        colour,
-                        Mark::DivergedCrosses,
-                        vec![last],
-                    ));
-                }
-                if let Some(last) = a.last().copied() {
-                    acc.series.push(Series::new(
-                        String::new(),
-                        colour,
-                        Mark::DivergedCrosses,
-                        vec![last],
-                    ));
-                }
-            } else {
-                let dt = o.dt_s;
-                if let Ok(s) = spectrum::amplitude_spectrum(&tr.a075, dt) {
-                    let pts = s
-                        .frequencies_hz
-                        .iter()
-                        .zip(&s.amplitudes)
-                        .filter(|(f, _)| **f <= 2.0)
-                        .map(|(f, a)| (*f, *a))
-                        .collect();
-                    fft.series
-                        .push(Series::new(label.clone(), colour, Mark::Line, pts));
-                }
-                if m == MassModel::Mfm && !tr.u075_static.is_empty() {
-                    let st =
-                        tr.t.iter()
-                            .zip(&tr.u075_static)
-                            .map(|(t, u)| (*t, u * 1e3))
-                            .collect();
-                    disp.series.push(Series::new(
-                        "quasi-static (MFM)",
-                        model_colour("static"),
-                        Mark::Dashed,
-                        st,
-                    ));
-                }
-            }
-            disp.series.push(Series::new(
-                label.clone(),
-                colour,
-                Mark::Line,
-                std::mem::take(&mut d),
-            ));
-            acc.series.push(Series::new(
-                label,
-                colour,
-                Mark::Line,
-                std::mem::take(&mut a),
-            ));
+            add_history([&mut disp, &mut acc, &mut fft], m, o, tr);
         }
         if let Some(o) = r.get(&plan.fig5(MassModel::Mfm, t)) {
             disp.notes
@@ -613,17 +551,104 @@ fn fig6(r: &Results, plan: &Plan) -> Figure {
     }
 }
 
+/// One model's curves of a Fig. 6 speed: its displacement, acceleration and spectrum, or,
+/// where it diverged or was past the stability limit, notes and the point it stopped at.
+fn add_history([disp, acc, fft]: [&mut Panel; 3], m: MassModel, o: &Outcome, tr: &Trace) {
+    let name = m.name();
+    let label = model_label(name).to_string();
+    let colour = model_colour(name);
+    let mut d: Vec<(f64, f64)> =
+        tr.t.iter()
+            .zip(&tr.u075)
+            .map(|(t, u)| (*t, u * 1e3))
+            .collect();
+    let mut a: Vec<(f64, f64)> = tr.t.iter().zip(&tr.a075).map(|(t, a)| (*t, *a)).collect();
+    if o.unstable {
+        for panel in [disp, acc, fft] {
+            panel
+                .notes
+                .push(format!("{label}: past the stability limit, not run"));
+        }
+        return;
+    }
+    if o.diverged {
+        let at = o.diverged_at_s.unwrap_or(f64::NAN);
+        let peak = d.iter().map(|q| q.1.abs()).fold(0.0, f64::max);
+        disp.notes.push(format!(
+            "{label} diverged at t = {at:.2} s (|U3| reached {peak:.0} mm)"
+        ));
+        acc.notes.push(format!("{label} diverged at t = {at:.2} s"));
+        fft.notes
+            .push(format!("{label}: no spectrum (diverged at t = {at:.2} s)"));
+        // The last point where the run stopped, marked.
+        if let Some(last) = d.last().copied() {
+            disp.series.push(Series::new(
+                format!("{label}: diverged here"),
+                colour,
+                Mark::DivergedCrosses,
+                vec![last],
+            ));
+        }
+        if let Some(last) = a.last().copied() {
+            acc.series.push(Series::new(
+                String::new(),
+                colour,
+                Mark::DivergedCrosses,
+                vec![last],
+            ));
+        }
+    } else {
+        let dt = o.dt_s;
+        if let Ok(s) = spectrum::amplitude_spectrum(&tr.a075, dt) {
+            let pts = s
+                .frequencies_hz
+                .iter()
+                .zip(&s.amplitudes)
+                .filter(|(f, _)| **f <= 2.0)
+                .map(|(f, a)| (*f, *a))
+                .collect();
+            fft.series
+                .push(Series::new(label.clone(), colour, Mark::Line, pts));
+        }
+        if m == MassModel::Mfm && !tr.u075_static.is_empty() {
+            let st =
+                tr.t.iter()
+                    .zip(&tr.u075_static)
+                    .map(|(t, u)| (*t, u * 1e3))
+                    .collect();
+            disp.series.push(Series::new(
+                "quasi-static (MFM)",
+                model_colour("static"),
+                Mark::Dashed,
+                st,
+            ));
+        }
+    }
+    disp.series.push(Series::new(
+        label.clone(),
+        colour,
+        Mark::Line,
+        std::mem::take(&mut d),
+    ));
+    acc.series.push(Series::new(
+        label,
+        colour,
+        Mark::Line,
+        std::mem::take(&mut a),
+    ));
+}
+
 /// The distributions of Figs. 7-9: per speed, per quantity, every model.
 fn distribution_figure(
     r: &Results,
     plan: &Plan,
     stem: &str,
     title: &str,
-    columns: &[(&str, &str, Points)],
+    columns: &[Column<'_>],
 ) -> Figure {
     let mut panels = Vec::new();
     for &t in &plan.high_thetas {
-        for (name, y, f) in columns {
+        for (name, y, mark, f) in columns {
             let mut p = Panel {
                 title: format!("ϑ = {t}: {name}"),
                 x_label: "X1 [m]".into(),
@@ -648,7 +673,7 @@ fn distribution_figure(
                     continue;
                 }
                 p.series
-                    .push(Series::new(label, model_colour(m.name()), Mark::Line, f(o)));
+                    .push(Series::new(label, model_colour(m.name()), *mark, f(o)));
             }
             if let Some(o) = r.get(&plan.fig5(MassModel::Mfm, t)) {
                 p.notes
@@ -708,17 +733,15 @@ fn hanger_xs(r: &Results, o: &Outcome) -> Vec<f64> {
 }
 
 /// Parameter curves over ϑ: one panel per (quantity, model), one shaded curve per value.
-#[allow(clippy::too_many_arguments)]
-fn parameter_figure(
-    r: &Results,
-    plan: &Plan,
-    stem: &str,
-    title: &str,
-    values: &[ParameterValue<'_>],
-    quantities: &[(&str, &str, Value)],
-    models: &[MassModel],
-    alpha_note: &str,
-) -> Figure {
+fn parameter_figure(r: &Results, plan: &Plan, study: &ParameterStudy<'_>) -> Figure {
+    let ParameterStudy {
+        stem,
+        title,
+        values,
+        quantities,
+        models,
+        note: alpha_note,
+    } = study;
     let mut panels = Vec::new();
     // Fig. 10 (Tables 1, 2) on the full grid, the others on every other speed.
     let thetas = if stem.starts_with("fig10") {
@@ -730,8 +753,8 @@ fn parameter_figure(
         let a = alpha_per_theta(r, &job(MassModel::Mfm, plan.thetas[0]));
         a.is_finite().then_some(a)
     });
-    for (qname, y, value) in quantities {
-        for &m in models {
+    for (qname, y, value) in quantities.iter() {
+        for &m in *models {
             let mut p = theta_panel(
                 &format!("{qname}, {}", model_label(m.name())),
                 y,
@@ -755,13 +778,13 @@ fn parameter_figure(
                 let c = curve(r, thetas, |t| job(m, t), *value);
                 add_curve(&mut p, label.clone(), colour, Mark::nth(i), c);
             }
-            p.notes.push(alpha_note.into());
+            p.notes.push((*alpha_note).into());
             finish(&mut p);
             panels.push(p);
         }
     }
     Figure {
-        stem: stem.into(),
+        stem: (*stem).into(),
         title: format!(
             "{title} · solver {}{}",
             plan.solver.name(),
@@ -785,31 +808,45 @@ fn values<'a, T: Copy + 'a>(
         .collect()
 }
 
-/// Draws every figure into `dir`; returns the stems drawn.
-pub fn draw_all(plan: &Plan, r: &Results, dir: &Path) -> Result<Vec<Figure>, Error> {
-    let mut figs = vec![fig4(r), fig5(r, plan), fig6(r, plan)];
-    figs.push(distribution_figure(
+/// Fig. 7: the DAF distributions along the girder.
+fn fig7(r: &Results, plan: &Plan) -> Figure {
+    distribution_figure(
         r,
         plan,
         "fig07_girder_distributions",
         "Fig. 7: DAF distributions of bending moment M2 and axial force N along the girder",
         &[
-            ("girder M2", "DAF Φ^M2 [-]", girder_m2_dist),
-            ("girder N (live)", "DAF Φ^N [-]", girder_n_dist),
+            ("girder M2", "DAF Φ^M2 [-]", Mark::Line, &girder_m2_dist),
+            ("girder N (live)", "DAF Φ^N [-]", Mark::Line, &girder_n_dist),
         ],
-    ));
-    figs.push(distribution_figure(
+    )
+}
+
+/// Fig. 8: the DAF distributions along the arch.
+fn fig8(r: &Results, plan: &Plan) -> Figure {
+    distribution_figure(
         r,
         plan,
         "fig08_arch_distributions",
         "Fig. 8: DAF distributions of M2 and N along the arch (rib at X2 = −B/2, by X1)",
         &[
-            ("arch M2", "DAF Φ^M2 [-]", rib_m2_dist),
-            ("arch N (live)", "DAF Φ^N [-]", rib_n_dist),
+            ("arch M2", "DAF Φ^M2 [-]", Mark::Line, &rib_m2_dist),
+            ("arch N (live)", "DAF Φ^N [-]", Mark::Line, &rib_n_dist),
         ],
-    ));
-    // Fig. 9 needs the hanger stations; the closure cannot capture, so build it here.
-    let mut f9 = distribution_figure(
+    )
+}
+
+/// Fig. 9: the per-hanger DAFs of the total force and of its increment, at the hanger
+/// stations of the variant.
+fn fig9(r: &Results, plan: &Plan) -> Figure {
+    let per_hanger = |pick: fn(&Distributions) -> &[Option<f64>]| {
+        move |o: &Outcome| {
+            o.distributions
+                .as_ref()
+                .map_or(Vec::new(), |d| pairs(&hanger_xs(r, o), &half(pick(d))))
+        }
+    };
+    distribution_figure(
         r,
         plan,
         "fig09_hanger_distributions",
@@ -818,106 +855,99 @@ pub fn draw_all(plan: &Plan, r: &Results, dir: &Path) -> Result<Vec<Figure>, Err
             (
                 "hanger force, total (paper's measure)",
                 "DAF Φ^SH [-]",
-                |_| Vec::new(),
+                Mark::Circles,
+                &per_hanger(|d| &d.hanger_n),
             ),
-            ("hanger force increment (live)", "DAF Φ^ΔN [-]", |_| {
-                Vec::new()
-            }),
+            (
+                "hanger force increment (live)",
+                "DAF Φ^ΔN [-]",
+                Mark::Circles,
+                &per_hanger(|d| &d.hanger_dn),
+            ),
         ],
-    );
-    let mut i = 0;
-    for &t in &plan.high_thetas {
-        for col in 0..2 {
-            let p = &mut f9.panels[i];
-            i += 1;
-            // The placeholder columns drew nothing; their empty legend entries go.
-            p.series.clear();
-            for m in MODELS {
-                let Some(o) = r.get(&plan.fig5(m, t)) else {
-                    continue;
-                };
-                let Some(d) = &o.distributions else { continue };
-                let xs = hanger_xs(r, o);
-                let ys = if col == 0 {
-                    half(&d.hanger_n)
-                } else {
-                    half(&d.hanger_dn)
-                };
-                p.series.push(Series::new(
-                    model_label(m.name()),
-                    model_colour(m.name()),
-                    Mark::Circles,
-                    pairs(&xs, &ys),
-                ));
-            }
-            finish(p);
-        }
-    }
-    figs.push(f9);
-    let lp_values = values(
-        &plan.lps,
-        |lp| format!("L_p/L = {lp}"),
-        move |m, t, lp| plan.fig10(m, t, lp),
-    );
-    let ef_values = values(
-        &plan.eps_f,
-        |e| format!("εF = {e:.2}"),
-        move |m, t, e| plan.fig11(m, t, e),
-    );
-    let m_values = values(
-        &plan.hangers,
-        |h| format!("m = {h}"),
-        move |m, t, h| plan.fig13(m, t, h),
-    );
-    type Spec<'a> = (
-        &'a str,
-        &'a str,
-        &'a [ParameterValue<'a>],
-        &'a [(&'a str, &'a str, Value)],
-        &'a [MassModel],
-        &'a str,
-    );
-    let specs: [Spec<'_>; 5] = [
-        (
-            "fig10_strip_length",
-            "Fig. 10: influence of the strip length L_p/L on Φ^U3 at X1/L = 0.75 (a) and 0.5 (b)",
-            &lp_values,
-            &[
+    )
+}
+
+/// The parameter studies of Figs. 10-14: each a figure of DAF curves over ϑ.
+struct ParameterStudy<'a> {
+    /// File stem.
+    stem: &'a str,
+    /// Figure title.
+    title: &'a str,
+    /// The parameter's values and their passages.
+    values: Vec<ParameterValue<'a>>,
+    /// (panel title, y label, value) per quantity.
+    quantities: &'a [(&'a str, &'a str, Value)],
+    /// The models, one panel column each.
+    models: &'a [MassModel],
+    /// A note on every panel.
+    note: &'a str,
+}
+
+/// Figs. 10-14: the strip length, εF (twice) and the number of hangers.
+fn parameter_studies(plan: &Plan) -> [ParameterStudy<'_>; 5] {
+    let lp_values = || {
+        values(
+            &plan.lps,
+            |lp| format!("L_p/L = {lp}"),
+            move |m, t, lp| plan.fig10(m, t, lp),
+        )
+    };
+    let ef_values = || {
+        values(
+            &plan.eps_f,
+            |e| format!("εF = {e:.2}"),
+            move |m, t, e| plan.fig11(m, t, e),
+        )
+    };
+    let m_values = || {
+        values(
+            &plan.hangers,
+            |h| format!("m = {h}"),
+            move |m, t, h| plan.fig13(m, t, h),
+        )
+    };
+    [
+        ParameterStudy {
+            stem: "fig10_strip_length",
+            title: "Fig. 10: influence of the strip length L_p/L on Φ^U3 at X1/L = 0.75 (a) and 0.5 (b)",
+            values: lp_values(),
+            quantities: &[
                 ("(a) Φ^U3 at X1/L = 0.75", "DAF [-]", daf075),
                 ("(b) Φ^U3 at X1/L = 0.50", "DAF [-]", daf050),
             ],
-            &MODELS,
-            "paper-300; the paper shows NSA only",
-        ),
-        (
-            "fig11_eps_f_displacement",
-            "Fig. 11: influence of εF on Φ^U3 at X1/L = 0.75 (a) and at the arch crown (b)",
-            &ef_values,
-            &[
+            models: &MODELS,
+            note: "paper-300; the paper shows NSA only",
+        },
+        ParameterStudy {
+            stem: "fig11_eps_f_displacement",
+            title: "Fig. 11: influence of εF on Φ^U3 at X1/L = 0.75 (a) and at the arch crown (b)",
+            values: ef_values(),
+            quantities: &[
                 ("(a) girder U3 at X1/L = 0.75", "DAF [-]", daf075),
                 ("(b) arch crown U3", "DAF [-]", crown),
             ],
-            &PARAM_MODELS,
-            "α axis: the first εF's f1 (each εF has its own, see REPORT)",
-        ),
-        (
-            "fig12_eps_f_forces",
-            "Fig. 12: influence of εF on the largest DAF of M2 and N in the girder (a) and the arch (b)",
-            &ef_values,
-            &[
+            models: &PARAM_MODELS,
+            note: "α axis: the first εF's f1 (each εF has its own, see REPORT)",
+        },
+        ParameterStudy {
+            stem: "fig12_eps_f_forces",
+            title: "Fig. 12: influence of εF on the largest DAF of M2 and N in the girder (a) and the arch (b)",
+            values: ef_values(),
+            quantities: &[
                 ("(a) girder max M2", "DAF [-]", girder_m2),
                 ("(a) girder max N", "DAF [-]", girder_n),
                 ("(b) arch max M2", "DAF [-]", arch_m2),
                 ("(b) arch max N", "DAF [-]", arch_n),
             ],
-            &PARAM_MODELS,
-            "α axis: the first εF's f1",
-        ),
-        (
-            "fig13_hangers_force",
-            "Fig. 13: influence of the number of hangers m on the largest per-hanger DAF of the hanger force (εF = 0.15, εA = 1.5)",
-            &m_values,
-            &[
+            models: &PARAM_MODELS,
+            note: "α axis: the first εF's f1",
+        },
+        ParameterStudy {
+            stem: "fig13_hangers_force",
+            title: "Fig. 13: influence of the number of hangers m on the largest per-hanger DAF of the hanger force (εF = 0.15, εA = 1.5)",
+            values: m_values(),
+            quantities: &[
                 (
                     "total force, largest per hanger (paper's Φ^SH)",
                     "DAF [-]",
@@ -929,23 +959,35 @@ pub fn draw_all(plan: &Plan, r: &Results, dir: &Path) -> Result<Vec<Figure>, Err
                     hanger_increment,
                 ),
             ],
-            &PARAM_MODELS,
-            "εF = 0.15, εA = 1.5; α axis: the first m's f1",
-        ),
-        (
-            "fig14_hangers_moment",
-            "Fig. 14: influence of the number of hangers m on the largest girder M2 DAF (εF = 0.15, εA = 1.5)",
-            &m_values,
-            &[("girder max M2 (Φ^M2G)", "DAF [-]", girder_m2)],
-            &PARAM_MODELS,
-            "εF = 0.15, εA = 1.5; α axis: the first m's f1",
-        ),
+            models: &PARAM_MODELS,
+            note: "εF = 0.15, εA = 1.5; α axis: the first m's f1",
+        },
+        ParameterStudy {
+            stem: "fig14_hangers_moment",
+            title: "Fig. 14: influence of the number of hangers m on the largest girder M2 DAF (εF = 0.15, εA = 1.5)",
+            values: m_values(),
+            quantities: &[("girder max M2 (Φ^M2G)", "DAF [-]", girder_m2)],
+            models: &PARAM_MODELS,
+            note: "εF = 0.15, εA = 1.5; α axis: the first m's f1",
+        },
+    ]
+}
+
+/// Draws every figure into `dir`; returns the figures drawn.
+pub fn draw_all(plan: &Plan, r: &Results, dir: &Path) -> Result<Vec<Figure>, Error> {
+    let mut figs = vec![
+        fig4(r),
+        fig5(r, plan),
+        fig6(r, plan),
+        fig7(r, plan),
+        fig8(r, plan),
+        fig9(r, plan),
     ];
-    for (stem, title, values, quantities, models, note) in specs {
-        figs.push(parameter_figure(
-            r, plan, stem, title, values, quantities, models, note,
-        ));
-    }
+    figs.extend(
+        parameter_studies(plan)
+            .iter()
+            .map(|study| parameter_figure(r, plan, study)),
+    );
     for f in &figs {
         f.write(dir)
             .map_err(|e| InputError::invalid("--out", e, "a writable folder"))?;

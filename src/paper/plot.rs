@@ -270,107 +270,28 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     (first..=last).map(|i| i as f64 * step).collect()
 }
 
+/// A panel's chart: f64 along x, a linear or log axis along y.
+type Chart<'a, DB, Y> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
+
+/// Draws a panel's vertical marker lines, their labels and series, its legend and its
+/// secondary x axis.
 fn draw_series_on<'a, DB, Y>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    chart: &mut Chart<'a, DB, Y>,
     p: &Panel,
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
+    x: (f64, f64),
+    y: (f64, f64),
 ) -> DrawResult<DB::ErrorType>
 where
     DB: DrawingBackend + 'a,
     Y: Ranged<ValueType = f64>,
 {
+    draw_vlines(chart, p, y)?;
     let inside = |q: &(f64, f64)| q.0.is_finite() && q.1.is_finite() && (!p.y_log || q.1 > 0.0);
-    for (i, (x, label)) in p.vlines.iter().enumerate() {
-        let grey = RGBColor(150, 150, 150);
-        chart.draw_series(DashedLineSeries::new(
-            [(*x, y0), (*x, y1)],
-            4,
-            3,
-            grey.stroke_width(1),
-        ))?;
-        if !label.is_empty() {
-            let dy = 24 + 14 * (i as i32 % 3);
-            chart.plotting_area().draw(
-                &(EmptyElement::at((*x, y1))
-                    + Text::new(label.clone(), (3, dy), (FONT, 12).into_font().color(&grey))),
-            )?;
-        }
-    }
     for s in &p.series {
-        let colour = s.colour;
-        let style = colour.stroke_width(s.width);
-        // Split at NaN so that gaps stay gaps.
-        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for q in &s.points {
-            if inside(q) {
-                if let Some(run) = runs.last_mut() {
-                    run.push(*q);
-                }
-            } else if runs.last().is_some_and(|r| !r.is_empty()) {
-                runs.push(Vec::new());
-            }
-        }
-        for run in runs.iter().filter(|r| !r.is_empty()) {
-            match s.mark {
-                Mark::DivergedCrosses => {}
-                Mark::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(run.clone(), 6, 4, style))?;
-                }
-                _ => {
-                    chart.draw_series(LineSeries::new(run.clone(), style))?;
-                }
-            }
-            let size = 4;
-            let points = run.iter().copied();
-            match s.mark {
-                Mark::Circles => {
-                    chart.draw_series(points.map(|q| Circle::new(q, size, colour.filled())))?;
-                }
-                Mark::Triangles => {
-                    chart.draw_series(
-                        points.map(|q| TriangleMarker::new(q, size + 1, colour.filled())),
-                    )?;
-                }
-                Mark::Squares => {
-                    chart.draw_series(points.map(|q| {
-                        EmptyElement::at(q)
-                            + Rectangle::new([(-size, -size), (size, size)], colour.filled())
-                    }))?;
-                }
-                Mark::Crosses | Mark::DivergedCrosses => {
-                    chart.draw_series(
-                        points.map(|q| Cross::new(q, size + 2, colour.stroke_width(2))),
-                    )?;
-                }
-                _ => {}
-            }
-        }
+        draw_one_series(chart, s, &inside)?;
         if !s.label.is_empty() {
-            let mark = s.mark;
-            let line = match mark {
-                Mark::DivergedCrosses => 0,
-                Mark::Dashed => 8,
-                _ => 20,
-            };
-            let dot = match mark {
-                Mark::Line | Mark::Dashed | Mark::DivergedCrosses => 0,
-                _ => 3,
-            };
-            let cross = if mark == Mark::DivergedCrosses { 5 } else { 0 };
-            chart
-                .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), style))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (line, 0)], colour.stroke_width(2))
-                        + Circle::new((10, 0), dot, colour.filled())
-                        + Cross::new(
-                            (10, 0),
-                            cross,
-                            colour.stroke_width(if cross > 0 { 2 } else { 0 }),
-                        )
-                });
+            add_legend_entry(chart, s)?;
         }
     }
     if p.series.iter().any(|s| !s.label.is_empty()) {
@@ -390,37 +311,175 @@ where
         && k.is_finite()
         && *k > 0.0
     {
-        {
-            // The α axis along the top edge: ticks at nice α values.
-            let area = chart.plotting_area();
-            let font = (FONT, 13).into_font();
-            let black = RGBColor(40, 40, 40);
-            area.draw(&PathElement::new(
-                vec![(x0, y1), (x1, y1)],
-                black.stroke_width(1),
-            ))?;
-            for a in nice_ticks(x0 * k, x1 * k) {
-                let x = a / k;
-                area.draw(
-                    &(EmptyElement::at((x, y0))
-                        + PathElement::new(vec![(0, 0), (0, -6)], black.stroke_width(1))
-                        + Text::new(
-                            format!("{a}"),
-                            (-8, 22),
-                            font.clone().color(&RGBColor(120, 60, 0)),
-                        )),
-                )?;
-            }
-            area.draw(
-                &(EmptyElement::at((x0, y0))
-                    + Text::new(
-                        format!("{label}:"),
-                        (-58, 22),
-                        font.color(&RGBColor(120, 60, 0)),
-                    )),
+        draw_secondary_x(chart, label, *k, x, y)?;
+    }
+    Ok(())
+}
+
+/// The panel's dashed vertical lines from y0 to y1, each with its label.
+fn draw_vlines<'a, DB, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    p: &Panel,
+    (y0, y1): (f64, f64),
+) -> DrawResult<DB::ErrorType>
+where
+    DB: DrawingBackend + 'a,
+    Y: Ranged<ValueType = f64>,
+{
+    for (i, (x, label)) in p.vlines.iter().enumerate() {
+        let grey = RGBColor(150, 150, 150);
+        chart.draw_series(DashedLineSeries::new(
+            [(*x, y0), (*x, y1)],
+            4,
+            3,
+            grey.stroke_width(1),
+        ))?;
+        if !label.is_empty() {
+            let dy = 24 + 14 * (i as i32 % 3);
+            chart.plotting_area().draw(
+                &(EmptyElement::at((*x, y1))
+                    + Text::new(label.clone(), (3, dy), (FONT, 12).into_font().color(&grey))),
             )?;
         }
     }
+    Ok(())
+}
+
+/// A series' lines and marks, split at the points outside the chart so that gaps stay gaps.
+fn draw_one_series<'a, DB, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    s: &Series,
+    inside: &dyn Fn(&(f64, f64)) -> bool,
+) -> DrawResult<DB::ErrorType>
+where
+    DB: DrawingBackend + 'a,
+    Y: Ranged<ValueType = f64>,
+{
+    let colour = s.colour;
+    let style = colour.stroke_width(s.width);
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for q in &s.points {
+        if inside(q) {
+            if let Some(run) = runs.last_mut() {
+                run.push(*q);
+            }
+        } else if runs.last().is_some_and(|r| !r.is_empty()) {
+            runs.push(Vec::new());
+        }
+    }
+    for run in runs.iter().filter(|r| !r.is_empty()) {
+        match s.mark {
+            Mark::DivergedCrosses => {}
+            Mark::Dashed => {
+                chart.draw_series(DashedLineSeries::new(run.clone(), 6, 4, style))?;
+            }
+            _ => {
+                chart.draw_series(LineSeries::new(run.clone(), style))?;
+            }
+        }
+        let size = 4;
+        let points = run.iter().copied();
+        match s.mark {
+            Mark::Circles => {
+                chart.draw_series(points.map(|q| Circle::new(q, size, colour.filled())))?;
+            }
+            Mark::Triangles => {
+                chart.draw_series(
+                    points.map(|q| TriangleMarker::new(q, size + 1, colour.filled())),
+                )?;
+            }
+            Mark::Squares => {
+                chart.draw_series(points.map(|q| {
+                    EmptyElement::at(q)
+                        + Rectangle::new([(-size, -size), (size, size)], colour.filled())
+                }))?;
+            }
+            Mark::Crosses | Mark::DivergedCrosses => {
+                chart
+                    .draw_series(points.map(|q| Cross::new(q, size + 2, colour.stroke_width(2))))?;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The series' entry in the legend: its line, dot or cross beside its label.
+fn add_legend_entry<'a, DB, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    s: &Series,
+) -> DrawResult<DB::ErrorType>
+where
+    DB: DrawingBackend + 'a,
+    Y: Ranged<ValueType = f64>,
+{
+    let (colour, mark) = (s.colour, s.mark);
+    let style = colour.stroke_width(s.width);
+    let line = match mark {
+        Mark::DivergedCrosses => 0,
+        Mark::Dashed => 8,
+        _ => 20,
+    };
+    let dot = match mark {
+        Mark::Line | Mark::Dashed | Mark::DivergedCrosses => 0,
+        _ => 3,
+    };
+    let cross = if mark == Mark::DivergedCrosses { 5 } else { 0 };
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), style))?
+        .label(s.label.clone())
+        .legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (line, 0)], colour.stroke_width(2))
+                + Circle::new((10, 0), dot, colour.filled())
+                + Cross::new(
+                    (10, 0),
+                    cross,
+                    colour.stroke_width(if cross > 0 { 2 } else { 0 }),
+                )
+        });
+    Ok(())
+}
+
+/// The secondary x axis along the top edge (α = k ϑ): ticks at nice values of it.
+fn draw_secondary_x<'a, DB, Y>(
+    chart: &mut Chart<'a, DB, Y>,
+    label: &str,
+    k: f64,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> DrawResult<DB::ErrorType>
+where
+    DB: DrawingBackend + 'a,
+    Y: Ranged<ValueType = f64>,
+{
+    let area = chart.plotting_area();
+    let font = (FONT, 13).into_font();
+    let black = RGBColor(40, 40, 40);
+    area.draw(&PathElement::new(
+        vec![(x0, y1), (x1, y1)],
+        black.stroke_width(1),
+    ))?;
+    for a in nice_ticks(x0 * k, x1 * k) {
+        let x = a / k;
+        area.draw(
+            &(EmptyElement::at((x, y0))
+                + PathElement::new(vec![(0, 0), (0, -6)], black.stroke_width(1))
+                + Text::new(
+                    format!("{a}"),
+                    (-8, 22),
+                    font.clone().color(&RGBColor(120, 60, 0)),
+                )),
+        )?;
+    }
+    area.draw(
+        &(EmptyElement::at((x0, y0))
+            + Text::new(
+                format!("{label}:"),
+                (-58, 22),
+                font.color(&RGBColor(120, 60, 0)),
+            )),
+    )?;
     Ok(())
 }
 
