@@ -4,7 +4,7 @@
 use super::TiedArchApp;
 use super::load_choice::{LoadChoice, USER_TRAIN_NAME};
 use super::model_choice::{MassModel, TERM_INFO, label};
-use super::solver::{Command, RunStatus, Snapshot};
+use super::solver::{Command, RunSettings, RunStatus, Snapshot};
 use crate::render::camera::ViewPreset;
 use crate::render::geometry::Quantity;
 use crate::scenario::{BUILTINS, Scenario, keys};
@@ -208,8 +208,26 @@ pub fn view_toolbar_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
 /// The speed slider's range of ϑ.
 const THETA_RANGE: std::ops::RangeInclusive<f64> = 0.1..=3.0;
 
-/// The left panel.
+/// The left panel: the scenario, playback, the load, the speed, the mass model and the
+/// bridge parameters, top to bottom.
 pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
+    scenario_ui(ui, app);
+    ui.add_space(4.0);
+    playback_ui(ui, app);
+    ui.add_space(6.0);
+    let mut settings = app.settings();
+    load_ui(ui, app, &mut settings, snap);
+    ui.add_space(6.0);
+    speed_ui(ui, &mut settings, snap);
+    ui.add_space(6.0);
+    mass_model_ui(ui, app, &mut settings, snap);
+    app.set_settings(settings);
+    ui.add_space(6.0);
+    bridge_parameters_ui(ui, app);
+}
+
+/// The built-in scenarios: picking one loads it and resets the parameter fields.
+fn scenario_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
     ui.heading("Scenario");
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("built-in")
@@ -228,7 +246,10 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 }
             });
     });
-    ui.add_space(4.0);
+}
+
+/// Play, pause, step and reset, and the playback rate.
+fn playback_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
     ui.heading("Playback");
     ui.horizontal(|ui| {
         if ui.button("Play").clicked() {
@@ -256,8 +277,10 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
         app.playback_rate = rate;
         app.solver.send(Command::SetPlaybackRate(rate));
     }
-    ui.add_space(6.0);
-    let mut settings = app.settings();
+}
+
+/// The moving load: the strip, a code train or the user's own train.
+fn load_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, settings: &mut RunSettings, snap: &Snapshot) {
     ui.heading("Load");
     egui::ComboBox::from_label("moving load")
         .selected_text(settings.load.label())
@@ -298,7 +321,10 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     if settings.load != LoadChoice::Strip {
         ui.small(format!("train length {:.1} m", snap.strip_length));
     }
-    ui.add_space(6.0);
+}
+
+/// The speed as ϑ and km/h, with the warning past the moving mass's stability limit.
+fn speed_ui(ui: &mut egui::Ui, settings: &mut RunSettings, snap: &Snapshot) {
     ui.heading("Speed");
     let scale = snap.speed_scale;
     ui.add(egui::Slider::new(&mut settings.theta, THETA_RANGE).text("ϑ"));
@@ -335,7 +361,15 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             ),
         );
     }
-    ui.add_space(6.0);
+}
+
+/// The mass model, its terms, the comparison of models and the integration.
+fn mass_model_ui(
+    ui: &mut egui::Ui,
+    app: &mut TiedArchApp,
+    settings: &mut RunSettings,
+    snap: &Snapshot,
+) {
     ui.heading("Mass model");
     ui.horizontal(|ui| {
         for m in MassModel::ALL {
@@ -372,8 +406,10 @@ pub fn controls_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 .on_hover_text(hover);
         }
     });
-    app.set_settings(settings);
-    ui.add_space(6.0);
+}
+
+/// The bridge parameters, each checked against the key table before it is sent.
+fn bridge_parameters_ui(ui: &mut egui::Ui, app: &mut TiedArchApp) {
     ui.heading("Bridge parameters");
     ui.small("A change rebuilds the bridge and restarts from the dead-load state.");
     egui::Grid::new("parameters").num_columns(2).show(ui, |ui| {

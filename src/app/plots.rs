@@ -296,16 +296,58 @@ fn point_under(
         .map(|(_, m, theta)| (m, theta))
 }
 
+/// The DAF curves over ϑ of every model, the current passage and the resonance speeds;
+/// a click on a point plays its passage.
 fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     let r = app.view.response;
     let strip = snap.settings.load == LoadChoice::Strip;
     let thetas = curve_thetas(snap);
-    let step = thetas
-        .get(1)
-        .zip(thetas.first())
-        .map_or(0.0, |(b, a)| b - a);
     // The band past the stability limit applies where the strip covers the whole span.
     let limit = snap.whole_span_limit();
+    daf_curve_caption_ui(ui, snap, &thetas, strip, limit);
+    let top = theta_max(snap);
+    let shown = Plot::new("daf_curve")
+        .legend(
+            // Away from the points: a train's speeds fill the right, the strip's the left.
+            Legend::default()
+                .position(if strip {
+                    Corner::LeftTop
+                } else {
+                    Corner::RightTop
+                })
+                .text_style(egui::TextStyle::Small),
+        )
+        .custom_x_axes(speed_axes(snap.speed_scale))
+        .y_axis_label(format!("DAF of {} [-]", r.label()))
+        // The x-range is the sweep's (and the current passage's), not from zero.
+        .include_x(
+            thetas
+                .first()
+                .copied()
+                .unwrap_or(0.0)
+                .min(snap.settings.theta),
+        )
+        .include_x(top)
+        .include_y(1.0)
+        .show(ui, |p| daf_curve_plot(p, snap, r, &thetas, limit));
+    if let Some((model, theta)) = shown.inner {
+        let mut settings = app.settings.clone();
+        settings.model = model;
+        settings.terms = model.terms();
+        settings.theta = theta;
+        app.set_settings(settings);
+        app.solver.send(Command::Play);
+    }
+}
+
+/// What the curves show: their speeds, progress and the stability limit.
+fn daf_curve_caption_ui(
+    ui: &mut egui::Ui,
+    snap: &Snapshot,
+    thetas: &[f64],
+    strip: bool,
+    limit: Option<f64>,
+) {
     ui.horizontal_wrapped(|ui| {
         let what = match (thetas.first(), thetas.last(), strip) {
             (Some(a), Some(b), true) => format!("ϑ = {a:.2} … {b:.2}"),
@@ -335,8 +377,11 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             ));
         }
     });
-    // A second speed axis in km/h (ϑ is eq. 13's scale, far from train speeds).
-    let scale = snap.speed_scale;
+}
+
+/// The ϑ axis and, where the speed scale is known, a second speed axis in km/h (ϑ is
+/// eq. 13's scale, far from train speeds).
+fn speed_axes(scale: f64) -> Vec<AxisHints<'static>> {
     let mut axes = vec![AxisHints::new_x().label("ϑ [-]")];
     if scale > 0.0 {
         axes.push(
@@ -346,7 +391,24 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                 .formatter(move |mark, _| format!("{:.0}", mark.value * scale * 3.6)),
         );
     }
+    axes
+}
+
+/// The curves' plot: the stability band, each model's curve, the current passage, the
+/// code's φ lines, the real-train curve and the resonance speeds; returns the point
+/// clicked, if any.
+fn daf_curve_plot(
+    p: &mut PlotUi,
+    snap: &Snapshot,
+    r: Response,
+    thetas: &[f64],
+    limit: Option<f64>,
+) -> Option<(MassModel, f64)> {
     let top = theta_max(snap);
+    let step = thetas
+        .get(1)
+        .zip(thetas.first())
+        .map_or(0.0, |(b, a)| b - a);
     let curve_of = |m: MassModel| -> Vec<[f64; 2]> {
         snap.daf_curve
             .iter()
@@ -354,97 +416,64 @@ fn daf_curve_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
             .filter_map(|d| curve_daf(d, r).map(|v| [d.theta, v]))
             .collect()
     };
-    let shown = Plot::new("daf_curve")
-        .legend(
-            // Away from the points: a train's speeds fill the right, the strip's the left.
-            Legend::default()
-                .position(if strip {
-                    Corner::LeftTop
-                } else {
-                    Corner::RightTop
-                })
-                .text_style(egui::TextStyle::Small),
-        )
-        .custom_x_axes(axes)
-        .y_axis_label(format!("DAF of {} [-]", r.label()))
-        // The x-range is the sweep's (and the current passage's), not from zero.
-        .include_x(
-            thetas
-                .first()
-                .copied()
-                .unwrap_or(0.0)
-                .min(snap.settings.theta),
-        )
-        .include_x(top)
-        .include_y(1.0)
-        .show(ui, |p| {
-            if let Some(l) = limit {
-                p.span(
-                    Span::new(
-                        "past the stability limit (whole span loaded)",
-                        l..=top.max(l),
-                    )
-                    .axis(Axis::X)
-                    .fill(egui::Color32::from_rgba_unmultiplied(220, 60, 60, 30)),
-                );
-            }
-            for m in MassModel::ALL {
-                let pts = curve_of(m);
-                if pts.is_empty() {
-                    continue;
-                }
-                // One name for the line and its points: one legend entry.
-                p.line(Line::new(label(m), pts.clone()).color(colour(m)));
-                p.points(Points::new(label(m), pts).color(colour(m)).radius(2.5));
-            }
-            // The current passage: a line at its ϑ and a marker on its model's curve.
-            let theta = snap.settings.theta;
-            let current = format!("current ϑ = {theta:.3}");
-            p.vline(VLine::new(current.clone(), theta).color(egui::Color32::YELLOW));
-            if let Some(v) = curve_at(&curve_of(snap.settings.model), theta, 2.5 * step) {
-                p.points(
-                    Points::new(current, vec![[theta, v]])
-                        .color(egui::Color32::YELLOW)
-                        .radius(6.0),
-                );
-            }
-            phi_lines(p, snap, member_of(r));
-            real_train_curve(p, snap, top);
-            // One legend entry for every marker (the same name groups them).
-            let marks = resonance_speeds(snap, top);
-            let name = format!(
-                "resonance v = n·D/i, n1 and n2 ({}, D = {:.0} m)",
-                snap.settings.load.label(),
-                snap.coach_length.unwrap_or(0.0)
-            );
-            for m in marks {
-                p.vline(
-                    VLine::new(name.clone(), m.speed_mps / snap.speed_scale)
-                        .color(RESONANCE_COLOUR)
-                        .style(LineStyle::dashed_loose()),
-                );
-            }
-            // The point under a click.
-            let clicked = p.response().clicked();
-            let at = p.response().interact_pointer_pos().filter(|_| clicked)?;
-            let on_screen = snap.daf_curve.iter().filter_map(|d| {
-                let v = curve_daf(d, r)?;
-                Some((
-                    d.model,
-                    d.theta,
-                    p.screen_from_plot(PlotPoint::new(d.theta, v)),
-                ))
-            });
-            point_under(on_screen, at, CLICK_RADIUS)
-        });
-    if let Some((model, theta)) = shown.inner {
-        let mut settings = app.settings.clone();
-        settings.model = model;
-        settings.terms = model.terms();
-        settings.theta = theta;
-        app.set_settings(settings);
-        app.solver.send(Command::Play);
+    if let Some(l) = limit {
+        p.span(
+            Span::new(
+                "past the stability limit (whole span loaded)",
+                l..=top.max(l),
+            )
+            .axis(Axis::X)
+            .fill(egui::Color32::from_rgba_unmultiplied(220, 60, 60, 30)),
+        );
     }
+    for m in MassModel::ALL {
+        let pts = curve_of(m);
+        if pts.is_empty() {
+            continue;
+        }
+        // One name for the line and its points: one legend entry.
+        p.line(Line::new(label(m), pts.clone()).color(colour(m)));
+        p.points(Points::new(label(m), pts).color(colour(m)).radius(2.5));
+    }
+    // The current passage: a line at its ϑ and a marker on its model's curve.
+    let theta = snap.settings.theta;
+    let current = format!("current ϑ = {theta:.3}");
+    p.vline(VLine::new(current.clone(), theta).color(egui::Color32::YELLOW));
+    if let Some(v) = curve_at(&curve_of(snap.settings.model), theta, 2.5 * step) {
+        p.points(
+            Points::new(current, vec![[theta, v]])
+                .color(egui::Color32::YELLOW)
+                .radius(6.0),
+        );
+    }
+    phi_lines(p, snap, member_of(r));
+    real_train_curve(p, snap, top);
+    // One legend entry for every marker (the same name groups them).
+    let marks = resonance_speeds(snap, top);
+    let name = format!(
+        "resonance v = n·D/i, n1 and n2 ({}, D = {:.0} m)",
+        snap.settings.load.label(),
+        snap.coach_length.unwrap_or(0.0)
+    );
+    for m in marks {
+        p.vline(
+            VLine::new(name.clone(), m.speed_mps / snap.speed_scale)
+                .color(RESONANCE_COLOUR)
+                .style(LineStyle::dashed_loose()),
+        );
+    }
+    // The point under a click.
+    let clicked = p.response().clicked();
+    let at = p.response().interact_pointer_pos().filter(|_| clicked)?;
+    let on_screen = snap.daf_curve.iter().filter_map(|d| {
+        let v = curve_daf(d, r)?;
+        Some((
+            d.model,
+            d.theta,
+            p.screen_from_plot(PlotPoint::new(d.theta, v)),
+        ))
+    });
+    point_under(on_screen, at, CLICK_RADIUS)
 }
 
 /// Annex C's real-train factor 1 + φ' + φ''/2 of the girder against ϑ (n0 the first
