@@ -46,6 +46,8 @@ use crate::elements::beam;
 use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
+use crate::loads::axle_train::AxleTrain;
+use crate::loads::moving_strip::MovingStrip;
 use crate::loads::moving_strip::track_rows;
 use crate::model::Model;
 use crate::model::symmetry::Mirror;
@@ -489,45 +491,10 @@ impl ReducedModel {
         let x0 = |el: usize| model.nodes[model.beams[el].nodes[0]].position.x;
         let locals: Vec<DMatrix<f64>> = girder
             .iter()
-            .map(|&el| {
-                let t = beam::transformation(&model.beams[el].rotation);
-                let mut local = DMatrix::zeros(12, shapes.ncols());
-                for (j, column) in shapes.column_iter().enumerate() {
-                    let d = t * model.beam_global_displacements(el, column.as_slice());
-                    local.column_mut(j).copy_from_slice(d.as_slice());
-                }
-                local
-            })
+            .map(|&el| girder_local_shapes(model, el, &shapes))
             .collect();
-        // Track-line participation of every mode in every direction: ∫ Φ̄_i² dX1.
         let r = omega2.len();
-        let mut participation = vec![[0.0; 3]; r];
-        for (&el, p) in girder.iter().zip(&locals) {
-            let length = model.beams[el].length;
-            integrate(0.0, 1.0, length, |xi, dx| {
-                let (n, _, _) = track_rows(&BeamShape::at(xi, length), e);
-                for i in 0..3 {
-                    let values = n[i].transpose() * p;
-                    for (j, v) in values.iter().enumerate() {
-                        participation[j][i] += dx * v * v;
-                    }
-                }
-            });
-        }
-        let vertical = participation.iter().map(|p| p[2]).fold(0.0, f64::max);
-        let moves = |j: usize, i: usize| participation[j][i] > TRACK_PARTICIPATION * vertical;
-        // Gravity acts in Ū3; the moving mass couples modes direction by direction.
-        let mut directions = [false, false, true];
-        let kept: Vec<usize> = loop {
-            let kept: Vec<usize> = (0..r)
-                .filter(|&j| (0..3).any(|i| directions[i] && moves(j, i)))
-                .collect();
-            let reached = [0, 1, 2].map(|i| kept.iter().any(|&j| moves(j, i)));
-            if reached == directions {
-                break kept;
-            }
-            directions = reached;
-        };
+        let (kept, directions) = track_modes(model, &girder, &locals, e, r);
         if kept.is_empty() {
             return Err(InputError::invalid(
                 "run.modal_cutoff_hz",
@@ -544,17 +511,7 @@ impl ReducedModel {
             .map(|p| p.select_columns(kept.iter()))
             .collect();
         let r = kept.len();
-        // The weight's columns first (a load without a moving mass needs no others).
-        let all = track_equations(model, &girder, track_reach(e, directions));
-        let weighed = track_equations(model, &girder, track_reach(e, [false, false, true]));
-        let columns: Vec<usize> = weighed
-            .iter()
-            .copied()
-            .chain(
-                all.into_iter()
-                    .filter(|eq| weighed.binary_search(eq).is_err()),
-            )
-            .collect();
+        let (columns, weighed) = track_columns(model, &girder, e, directions);
         let column_of = |eq: usize| {
             columns
                 .iter()
@@ -572,17 +529,7 @@ impl ReducedModel {
         let mut track = Vec::with_capacity(girder.len());
         for (&el, local) in girder.iter().zip(locals) {
             let length = model.beams[el].length;
-            let mut unit = [beam::Mat12::zeros(); 3];
-            let mut weight = Row12::zeros();
-            integrate(0.0, 1.0, length, |xi, dx| {
-                let (n, nx, nxx) = track_rows(&BeamShape::at(xi, length), e);
-                weight += dx * n[2];
-                for i in (0..3).filter(|&i| directions[i]) {
-                    unit[0] += dx * n[i] * n[i].transpose();
-                    unit[1] += dx * n[i] * nx[i].transpose();
-                    unit[2] += dx * n[i] * nxx[i].transpose();
-                }
-            });
+            let (unit, weight) = unit_integrals(length, e, directions);
             let columns_here: Vec<(usize, Row12)> = scatter_rows(model, el, reach)
                 .into_iter()
                 .map(|(eq, row)| (column_of(eq), row))
@@ -606,25 +553,7 @@ impl ReducedModel {
                     + local.transpose() * (u * &local);
                 sums.matrices[k].push(next);
             }
-            let cubics = [0, 1, 2].map(|i| {
-                if !directions[i] {
-                    return DMatrix::zeros(0, 0);
-                }
-                // n_i at ξ = 0, 1/3, 2/3, 1, then the cubic through them.
-                let at = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
-                    .map(|xi| track_rows(&BeamShape::at(xi, length), e).0[i]);
-                let coefficients: [Row12; 4] = [
-                    at[0],
-                    (-11.0 * at[0] + 18.0 * at[1] - 9.0 * at[2] + 2.0 * at[3]) / 2.0,
-                    (18.0 * at[0] - 45.0 * at[1] + 36.0 * at[2] - 9.0 * at[3]) / 2.0,
-                    (-9.0 * at[0] + 27.0 * at[1] - 27.0 * at[2] + 9.0 * at[3]) / 2.0,
-                ];
-                let mut cubic = DMatrix::zeros(r, 4);
-                for (m, c) in coefficients.iter().enumerate() {
-                    cubic.set_column(m, &(local.transpose() * c));
-                }
-                cubic
-            });
+            let cubics = track_cubics(&local, length, e, directions);
             track.push(TrackElement {
                 x0: x0(el),
                 length,
@@ -634,40 +563,15 @@ impl ReducedModel {
             });
         }
         // K_T0⁻¹ E and the response matrices.
-        let n = model.n_equations;
-        let mut flexibility = DMatrix::zeros(n, d);
-        for (j, &eq) in columns.iter().enumerate() {
-            flexibility[(eq, j)] = 1.0;
-        }
-        bridge
-            .dead
-            .solution
-            .factorization
-            .solve_mat_in_place(view_mut(&mut flexibility));
+        let flexibility = static_flexibility(bridge, &columns);
         let modal_flexibility = DMatrix::from_fn(r, d, |j, c| shapes[(columns[c], j)] / omega2[j]);
-        let probes = &bridge.probes;
         let weights = DMatrix::from_fn(d, sums.weight_columns.len(), |c, k| {
             sums.weight_columns[k][c]
         });
-        let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>| {
-            Responses::new(
-                &rows_of,
-                &accelerations_of,
-                &shapes,
-                &flexibility,
-                &modal_flexibility,
-                &weights,
-            )
-        };
-        let s = probes.scalar_rows();
-        let (scalar_accelerations, node_u3) = probes.acceleration.split_at(2);
-        let scalars = responses(
-            probes.displacement[..s].iter().chain(node_u3).collect(),
-            scalar_accelerations.iter().collect(),
-        );
-        let fields = responses(
-            probes.displacement[s..].iter().collect(),
-            node_u3.iter().collect(),
+        let s = bridge.probes.scalar_rows();
+        let [scalars, fields] = probe_responses(
+            bridge,
+            [&shapes, &flexibility, &modal_flexibility, &weights],
         );
         Ok(Self {
             cutoff_hz,
@@ -679,7 +583,7 @@ impl ReducedModel {
             track,
             sums,
             columns,
-            weight_columns: weighed.len(),
+            weight_columns: weighed,
             flexibility,
             modal_flexibility,
             scalars,
@@ -754,121 +658,128 @@ impl ReducedModel {
             stations: Stations::default(),
         };
         match load {
-            MovingLoad::Strip(s) => {
-                let front = s.front(t);
-                let tail = front - s.length;
-                let (lambda, c, tm) = (s.mass, s.speed, s.terms);
-                let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
-                let (a, b) = (tail.max(0.0), front.min(span));
-                if b > a || (0.0..span).contains(&front) {
-                    let (ka, xa) = self.track_at(a);
-                    let (kb, xb) = self.track_at(b);
-                    // Whole elements strictly inside, from running sums.
-                    let first = if xa <= 0.0 { ka } else { ka + 1 };
-                    let last = if xb >= 1.0 { kb + 1 } else { kb };
-                    if last > first {
-                        out.whole = first..last;
-                        if tm.gravity {
-                            if modal {
-                                out.force -=
-                                    s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
-                            }
-                            out.weight.whole = first..last;
-                            out.weight.per_metre = -s.weight;
-                        }
-                        out.factors = [
-                            if tm.inertia { lambda } else { 0.0 },
-                            if tm.coriolis { 2.0 * c * lambda } else { 0.0 },
-                            if tm.centripetal { c * c * lambda } else { 0.0 },
-                        ];
+            MovingLoad::Strip(s) => self.strip_loading(&mut out, s, t, modal),
+            MovingLoad::Axles(train) => self.axle_loading(&mut out, train, t),
+        }
+        out
+    }
+
+    /// What the strip does at time t: the whole elements it covers from the running sums,
+    /// the partly covered ones integrated, and the ∂λ/∂t point terms at its front and tail.
+    fn strip_loading(&self, out: &mut Loading, s: &MovingStrip, t: f64, modal: bool) {
+        let front = s.front(t);
+        let tail = front - s.length;
+        let (lambda, c, tm) = (s.mass, s.speed, s.terms);
+        let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
+        let (a, b) = (tail.max(0.0), front.min(span));
+        if b > a || (0.0..span).contains(&front) {
+            let (ka, xa) = self.track_at(a);
+            let (kb, xb) = self.track_at(b);
+            // Whole elements strictly inside, from running sums.
+            let first = if xa <= 0.0 { ka } else { ka + 1 };
+            let last = if xb >= 1.0 { kb + 1 } else { kb };
+            if last > first {
+                out.whole = first..last;
+                if tm.gravity {
+                    if modal {
+                        out.force -=
+                            s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
                     }
-                    // The partly covered elements, integrated.
-                    let mut partial = |k: usize, from: f64, to: f64| {
-                        let length = self.track[k].length;
-                        integrate(from, to, length, |xi, dx| {
-                            self.station(
-                                &mut out,
-                                k,
-                                xi,
-                                Weights {
-                                    weight: if tm.gravity { s.weight * dx } else { 0.0 },
-                                    mass: if tm.inertia { lambda * dx } else { 0.0 },
-                                    coriolis: if tm.coriolis {
-                                        2.0 * c * lambda * dx
-                                    } else {
-                                        0.0
-                                    },
-                                    centripetal: if tm.centripetal {
-                                        c * c * lambda * dx
-                                    } else {
-                                        0.0
-                                    },
-                                    ..Weights::default()
-                                },
-                            )
-                        });
-                    };
-                    if b > a {
-                        if ka == kb {
-                            partial(ka, xa, xb);
-                        } else {
-                            if ka < first {
-                                partial(ka, xa, 1.0);
-                            }
-                            if kb >= last {
-                                partial(kb, 0.0, xb);
-                            }
-                        }
-                    }
+                    out.weight.whole = first..last;
+                    out.weight.per_metre = -s.weight;
                 }
-                // The ∂λ/∂t point terms at the front and the tail.
-                for (x, sign) in [(front, 1.0), (tail, -1.0)] {
-                    if (0.0..span).contains(&x) && (tm.mass_flux || tm.convective_flux) {
-                        let (k, xi) = self.track_at(x);
-                        self.station(
-                            &mut out,
-                            k,
-                            xi,
-                            Weights {
-                                flux: if tm.mass_flux { sign * lambda * c } else { 0.0 },
-                                convective: if tm.convective_flux {
-                                    sign * lambda * c * c
-                                } else {
-                                    0.0
-                                },
-                                ..Weights::default()
-                            },
-                        );
-                    }
-                }
+                out.factors = [
+                    if tm.inertia { lambda } else { 0.0 },
+                    if tm.coriolis { 2.0 * c * lambda } else { 0.0 },
+                    if tm.centripetal { c * c * lambda } else { 0.0 },
+                ];
             }
-            MovingLoad::Axles(train) => {
-                let front = train.speed * t;
-                let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
-                let (c, tm) = (train.speed, train.terms);
-                for axle in &train.axles {
-                    let x = front - axle.position;
-                    if !(0.0..=span).contains(&x) {
-                        continue;
-                    }
-                    let (k, xi) = self.track_at(x);
-                    let m = axle.mass.unwrap_or(axle.load / train.gravity);
+            // The partly covered elements, integrated.
+            let mut partial = |k: usize, from: f64, to: f64| {
+                let length = self.track[k].length;
+                integrate(from, to, length, |xi, dx| {
                     self.station(
-                        &mut out,
+                        out,
                         k,
                         xi,
                         Weights {
-                            weight: if tm.gravity { axle.load } else { 0.0 },
-                            mass: if tm.inertia { m } else { 0.0 },
-                            coriolis: if tm.coriolis { 2.0 * c * m } else { 0.0 },
-                            centripetal: if tm.centripetal { c * c * m } else { 0.0 },
+                            weight: if tm.gravity { s.weight * dx } else { 0.0 },
+                            mass: if tm.inertia { lambda * dx } else { 0.0 },
+                            coriolis: if tm.coriolis {
+                                2.0 * c * lambda * dx
+                            } else {
+                                0.0
+                            },
+                            centripetal: if tm.centripetal {
+                                c * c * lambda * dx
+                            } else {
+                                0.0
+                            },
                             ..Weights::default()
                         },
-                    );
+                    )
+                });
+            };
+            if b > a {
+                if ka == kb {
+                    partial(ka, xa, xb);
+                } else {
+                    if ka < first {
+                        partial(ka, xa, 1.0);
+                    }
+                    if kb >= last {
+                        partial(kb, 0.0, xb);
+                    }
                 }
             }
         }
-        out
+        // The ∂λ/∂t point terms at the front and the tail.
+        for (x, sign) in [(front, 1.0), (tail, -1.0)] {
+            if (0.0..span).contains(&x) && (tm.mass_flux || tm.convective_flux) {
+                let (k, xi) = self.track_at(x);
+                self.station(
+                    out,
+                    k,
+                    xi,
+                    Weights {
+                        flux: if tm.mass_flux { sign * lambda * c } else { 0.0 },
+                        convective: if tm.convective_flux {
+                            sign * lambda * c * c
+                        } else {
+                            0.0
+                        },
+                        ..Weights::default()
+                    },
+                );
+            }
+        }
+    }
+
+    /// What the axles on the bridge do at time t: one station each.
+    fn axle_loading(&self, out: &mut Loading, train: &AxleTrain, t: f64) {
+        let front = train.speed * t;
+        let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
+        let (c, tm) = (train.speed, train.terms);
+        for axle in &train.axles {
+            let x = front - axle.position;
+            if !(0.0..=span).contains(&x) {
+                continue;
+            }
+            let (k, xi) = self.track_at(x);
+            let m = axle.mass.unwrap_or(axle.load / train.gravity);
+            self.station(
+                out,
+                k,
+                xi,
+                Weights {
+                    weight: if tm.gravity { axle.load } else { 0.0 },
+                    mass: if tm.inertia { m } else { 0.0 },
+                    coriolis: if tm.coriolis { 2.0 * c * m } else { 0.0 },
+                    centripetal: if tm.centripetal { c * c * m } else { 0.0 },
+                    ..Weights::default()
+                },
+            );
+        }
     }
 
     /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`: its weight to the force, and its moving-mass terms as
@@ -1051,6 +962,171 @@ impl ReducedModel {
             probes.sample(bridge, d, a, t, front)
         }
     }
+}
+
+/// The equations the track line loads, the weight's first (a load without a moving mass
+/// needs no others), and how many are the weight's.
+fn track_columns(
+    model: &Model,
+    girder: &[usize],
+    e: f64,
+    directions: [bool; 3],
+) -> (Vec<usize>, usize) {
+    let all = track_equations(model, girder, track_reach(e, directions));
+    let weighed = track_equations(model, girder, track_reach(e, [false, false, true]));
+    let columns = weighed
+        .iter()
+        .copied()
+        .chain(
+            all.into_iter()
+                .filter(|eq| weighed.binary_search(eq).is_err()),
+        )
+        .collect();
+    (columns, weighed.len())
+}
+
+/// K_T0⁻¹ E: the static displacements under a unit force at each of `columns`.
+fn static_flexibility(bridge: &PrestressedBridge, columns: &[usize]) -> DMatrix<f64> {
+    let mut flexibility = DMatrix::zeros(bridge.model.n_equations, columns.len());
+    for (j, &eq) in columns.iter().enumerate() {
+        flexibility[(eq, j)] = 1.0;
+    }
+    bridge
+        .dead
+        .solution
+        .factorization
+        .solve_mat_in_place(view_mut(&mut flexibility));
+    flexibility
+}
+
+/// The response matrices of the bridge's scalar probes (with the node U3 accelerations)
+/// and of its fields, from the shapes, K_T0⁻¹ E, its modal part and the weights' columns.
+fn probe_responses(
+    bridge: &PrestressedBridge,
+    [shapes, flexibility, modal_flexibility, weights]: [&DMatrix<f64>; 4],
+) -> [Responses; 2] {
+    let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>| {
+        Responses::new(
+            &rows_of,
+            &accelerations_of,
+            shapes,
+            flexibility,
+            modal_flexibility,
+            weights,
+        )
+    };
+    let probes = &bridge.probes;
+    let s = probes.scalar_rows();
+    let (scalar_accelerations, node_u3) = probes.acceleration.split_at(2);
+    [
+        responses(
+            probes.displacement[..s].iter().chain(node_u3).collect(),
+            scalar_accelerations.iter().collect(),
+        ),
+        responses(
+            probes.displacement[s..].iter().collect(),
+            node_u3.iter().collect(),
+        ),
+    ]
+}
+
+/// The local displacements (12 per element) of girder element `el` in every mode of
+/// `shapes`, one column per mode.
+fn girder_local_shapes(model: &Model, el: usize, shapes: &DMatrix<f64>) -> DMatrix<f64> {
+    let t = beam::transformation(&model.beams[el].rotation);
+    let mut local = DMatrix::zeros(12, shapes.ncols());
+    for (j, column) in shapes.column_iter().enumerate() {
+        let d = t * model.beam_global_displacements(el, column.as_slice());
+        local.column_mut(j).copy_from_slice(d.as_slice());
+    }
+    local
+}
+
+/// The modes the track line reaches, and the directions they move it in: from the
+/// track-line participation of every mode in every direction, ∫ Φ̄_i² dX1, those above
+/// [`TRACK_PARTICIPATION`] of the largest vertical one, in Ū3 (where gravity acts) and in
+/// every direction the modes so kept move (the moving mass couples modes direction by
+/// direction), until no direction is added.
+fn track_modes(
+    model: &Model,
+    girder: &[usize],
+    locals: &[DMatrix<f64>],
+    e: f64,
+    r: usize,
+) -> (Vec<usize>, [bool; 3]) {
+    let mut participation = vec![[0.0; 3]; r];
+    for (&el, p) in girder.iter().zip(locals) {
+        let length = model.beams[el].length;
+        integrate(0.0, 1.0, length, |xi, dx| {
+            let (n, _, _) = track_rows(&BeamShape::at(xi, length), e);
+            for i in 0..3 {
+                let values = n[i].transpose() * p;
+                for (j, v) in values.iter().enumerate() {
+                    participation[j][i] += dx * v * v;
+                }
+            }
+        });
+    }
+    let vertical = participation.iter().map(|p| p[2]).fold(0.0, f64::max);
+    let moves = |j: usize, i: usize| participation[j][i] > TRACK_PARTICIPATION * vertical;
+    let mut directions = [false, false, true];
+    loop {
+        let kept: Vec<usize> = (0..r)
+            .filter(|&j| (0..3).any(|i| directions[i] && moves(j, i)))
+            .collect();
+        let reached = [0, 1, 2].map(|i| kept.iter().any(|&j| moves(j, i)));
+        if reached == directions {
+            return (kept, directions);
+        }
+        directions = reached;
+    }
+}
+
+/// A track element's whole-element unit integrals ∫ n_iᵀ n_i, ∫ n_iᵀ n_i′, ∫ n_iᵀ n_i″ dX1
+/// over the directions the modes move in, and its weight row ∫ n_3 dX1.
+fn unit_integrals(length: f64, e: f64, directions: [bool; 3]) -> ([beam::Mat12; 3], Row12) {
+    let mut unit = [beam::Mat12::zeros(); 3];
+    let mut weight = Row12::zeros();
+    integrate(0.0, 1.0, length, |xi, dx| {
+        let (n, nx, nxx) = track_rows(&BeamShape::at(xi, length), e);
+        weight += dx * n[2];
+        for i in (0..3).filter(|&i| directions[i]) {
+            unit[0] += dx * n[i] * n[i].transpose();
+            unit[1] += dx * n[i] * nx[i].transpose();
+            unit[2] += dx * n[i] * nxx[i].transpose();
+        }
+    });
+    (unit, weight)
+}
+
+/// A track element's modal track-line shapes Φ̄_i(ξ) per direction as cubics in ξ: their
+/// four coefficients per mode (empty where the modes do not move the track that way).
+fn track_cubics(
+    local: &DMatrix<f64>,
+    length: f64,
+    e: f64,
+    directions: [bool; 3],
+) -> [DMatrix<f64>; 3] {
+    let r = local.ncols();
+    [0, 1, 2].map(|i| {
+        if !directions[i] {
+            return DMatrix::zeros(0, 0);
+        }
+        // n_i at ξ = 0, 1/3, 2/3, 1, then the cubic through them.
+        let at = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+            .map(|xi| track_rows(&BeamShape::at(xi, length), e).0[i]);
+        let coefficients: [Row12; 4] = [
+            at[0],
+            (-11.0 * at[0] + 18.0 * at[1] - 9.0 * at[2] + 2.0 * at[3]) / 2.0,
+            (18.0 * at[0] - 45.0 * at[1] + 36.0 * at[2] - 9.0 * at[3]) / 2.0,
+            (-9.0 * at[0] + 27.0 * at[1] - 27.0 * at[2] + 9.0 * at[3]) / 2.0,
+        ];
+        let mut cubic = DMatrix::zeros(r, 4);
+        for (m, c) in coefficients.iter().enumerate() {
+            cubic.set_column(m, &(local.transpose() * c));
+        }
+        cubic
+    })
 }
 
 /// The largest |x| of `values`, NaN where one is not finite.
