@@ -682,34 +682,7 @@ impl Transient {
             ga.mid(ga.alpha_f, &self.v, &v1, &mut vm).map_err(bad)?;
             ga.mid(ga.alpha_m, &self.a, &a1, &mut am).map_err(bad)?;
             // Internal force and tangent of the structure at u_{n+1−αf}.
-            let (internal, tangent) = if self.record.settings.linearised {
-                let k0u = multiply(bridge.tangent(), &um);
-                (
-                    bridge
-                        .dead
-                        .solution
-                        .state
-                        .force
-                        .iter()
-                        .zip(&k0u)
-                        .map(|(f, k)| f + k)
-                        .collect::<Vec<f64>>(),
-                    None,
-                )
-            } else {
-                let total: Vec<f64> = bridge
-                    .dead
-                    .solution
-                    .q
-                    .iter()
-                    .zip(&um)
-                    .map(|(d, x)| d + x)
-                    .collect();
-                let state = bridge
-                    .assembler
-                    .state(model, &total, &bridge.dead.prestress);
-                (state.force, Some(state.tangent))
-            };
+            let (internal, tangent) = internal_force(&bridge, self.record.settings.linearised, &um);
             let inertia = multiply(&bridge.mass, &am);
             let damping = multiply(&self.damping, &vm);
             let mut residual: Vec<f64> = (0..n)
@@ -738,22 +711,7 @@ impl Transient {
             last = r;
             if factorization.is_none() || tangent.is_some() {
                 let k = tangent.as_ref().unwrap_or(bridge.tangent());
-                let mut j = bridge.mass.clone();
-                let values = j.val_mut();
-                for (((x, m), c), k) in values
-                    .iter_mut()
-                    .zip(bridge.mass.val())
-                    .zip(self.damping.val())
-                    .zip(k.val())
-                {
-                    *x = c_m * m + c_c * c + c_k * k;
-                }
-                for l in &loads {
-                    let local = c_m * l.mass + c_c * l.damping + c_k * l.stiffness;
-                    bridge
-                        .assembler
-                        .add_beam_local_matrix(model, values, l.element, &local, 1.0);
-                }
+                let j = effective_matrix(&bridge, &self.damping, k, &loads, [c_m, c_c, c_k]);
                 let f = Arc::new(self.solver.lu(&j, "generalized-α effective matrix").map_err(|e| {
                     diverged(t_next, step_next, format!("{e}; likely the centripetal term λc² buckling the loaded girder"))
                 })?);
@@ -837,6 +795,74 @@ fn max_girder_u3(model: &crate::model::Model, u: &[f64]) -> f64 {
         .iter()
         .map(|&k| model.node_displacement(u, k)[2].abs())
         .fold(0.0, f64::max)
+}
+
+/// The internal force of the structure at the displacement increment `um` from the
+/// dead state, and its tangent where not `linearised` (linearised: f_0 + K_T0 u, the
+/// tangent frozen).
+fn internal_force(
+    bridge: &PrestressedBridge,
+    linearised: bool,
+    um: &[f64],
+) -> (Vec<f64>, Option<SparseMatrix>) {
+    if linearised {
+        let k0u = multiply(bridge.tangent(), um);
+        (
+            bridge
+                .dead
+                .solution
+                .state
+                .force
+                .iter()
+                .zip(&k0u)
+                .map(|(f, k)| f + k)
+                .collect::<Vec<f64>>(),
+            None,
+        )
+    } else {
+        let total: Vec<f64> = bridge
+            .dead
+            .solution
+            .q
+            .iter()
+            .zip(um)
+            .map(|(d, x)| d + x)
+            .collect();
+        let model = &bridge.model;
+        let state = bridge
+            .assembler
+            .state(model, &total, &bridge.dead.prestress);
+        (state.force, Some(state.tangent))
+    }
+}
+
+/// The generalized-α effective matrix c_m M + c_c C + c_k K of the structure with tangent
+/// `k`, plus the moving load's element matrices.
+fn effective_matrix(
+    bridge: &PrestressedBridge,
+    damping: &SparseMatrix,
+    k: &SparseMatrix,
+    loads: &[ElementLoad],
+    [c_m, c_c, c_k]: [f64; 3],
+) -> SparseMatrix {
+    let model = &bridge.model;
+    let mut j = bridge.mass.clone();
+    let values = j.val_mut();
+    for (((x, m), c), k) in values
+        .iter_mut()
+        .zip(bridge.mass.val())
+        .zip(damping.val())
+        .zip(k.val())
+    {
+        *x = c_m * m + c_c * c + c_k * k;
+    }
+    for l in loads {
+        let local = c_m * l.mass + c_c * l.damping + c_k * l.stiffness;
+        bridge
+            .assembler
+            .add_beam_local_matrix(model, values, l.element, &local, 1.0);
+    }
+    j
 }
 
 #[cfg(test)]
