@@ -121,55 +121,15 @@ pub fn lanczos(
         Wanted::Below(_) => 48,
     }
     .min(n);
-    // Removes from x its components along the basis, c = (MQ)ᵀ x, x −= Q c; again where
-    // the first pass removed most of x (Daniel, Gragg, Kaufman and Stewart's criterion:
-    // the norm fell below 1/√2 of what it was).
-    let orthogonalise = |x: &mut [f64], basis: &[f64], m_basis: &[f64]| {
-        let j = basis.len() / n;
-        if j == 0 {
-            return;
-        }
-        let mut c = vec![0.0; j];
-        for pass in 0..2 {
-            let before = dot(x, x);
-            matmul(
-                MatMut::from_column_major_slice_mut(&mut c, j, 1),
-                Accum::Replace,
-                MatRef::from_column_major_slice(m_basis, n, j).transpose(),
-                MatRef::from_column_major_slice(x, n, 1),
-                1.0,
-                Par::Seq,
-            );
-            matmul(
-                MatMut::from_column_major_slice_mut(x, n, 1),
-                Accum::Add,
-                MatRef::from_column_major_slice(basis, n, j),
-                MatRef::from_column_major_slice(&c, j, 1),
-                -1.0,
-                Par::Seq,
-            );
-            if pass == 0 && dot(x, x) > 0.5 * before {
-                return;
-            }
-        }
-    };
     // Whether the basis's last vector is a fresh start (it is not coupled to the one before),
     // and the fresh starts tried since the last new direction.
     let (mut restarted, mut attempts) = (false, 0);
     let mass_scale = diagonal(m).iter().fold(0.0_f64, |a, &d| a.max(d.abs()));
     loop {
-        orthogonalise(&mut w, &basis, &m_basis);
+        orthogonalise(&mut w, &basis, &m_basis, n);
         let mw = multiply(m, &w);
         let squared = dot(&w, &mw);
-        // wᵀMw < 0 beyond round-off: M has a negative mass (no eigenproblem of a structure).
-        if squared < -1e-9 * mass_scale * dot(&w, &w) {
-            return Err(SolverError::Unstable {
-                what: "the mass matrix M".into(),
-                detail: format!(
-                    "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
-                ),
-            });
-        }
+        positive_mass(squared, mass_scale, dot(&w, &w))?;
         let norm = squared.max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         // No new direction: an invariant subspace. Restart with a fresh vector (the block
@@ -219,65 +179,139 @@ pub fn lanczos(
                 0.0
             } else {
                 let mut r = w.clone();
-                orthogonalise(&mut r, &basis, &m_basis);
+                orthogonalise(&mut r, &basis, &m_basis, n);
                 dot(&r, &multiply(m, &r)).max(0.0).sqrt()
             };
-            let t = Mat::from_fn(j, j, |r, c| {
-                if r == c {
-                    alpha[r]
-                } else if r + 1 == c || c + 1 == r {
-                    beta[r.min(c)]
-                } else {
-                    0.0
-                }
-            });
-            let eig = t
-                .self_adjoint_eigen(Side::Lower)
-                .map_err(|e| SolverError::Singular {
-                    what: "Lanczos tridiagonal eigenproblem".into(),
-                    detail: format!("{e:?}"),
-                })?;
-            let (theta, s) = (eig.S().column_vector(), eig.U());
-            // Largest θ = 1/(λ − σ) first: the lowest λ.
-            let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
-            let lambda = |i: usize| shift + 1.0 / theta[i];
-            let take = match wanted {
-                Wanted::Count(count) => count.min(order.len()),
-                Wanted::Below(limit) => {
-                    (order.iter().take_while(|&&i| lambda(i) < limit).count() + 1).min(order.len())
-                }
-            };
-            let chosen = &order[..take];
-            let enough = match wanted {
-                Wanted::Count(count) => take == count.min(n),
-                Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
-            };
-            let converged = enough
-                && chosen
-                    .iter()
-                    .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
-            if converged || exhausted || j == n {
-                let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
-                let mut vectors = Mat::<f64>::zeros(n, take);
-                matmul(
-                    vectors.as_mut(),
-                    Accum::Replace,
-                    MatRef::from_column_major_slice(&basis, n, j),
-                    selected.as_ref(),
-                    1.0,
-                    Par::Seq,
-                );
-                return Ok(Eigenpairs {
-                    values: chosen.iter().map(|&i| lambda(i)).collect(),
-                    vectors: (0..take)
-                        .map(|c| vectors.col(c).iter().copied().collect())
-                        .collect(),
-                    iterations: j,
-                });
+            if let Some(pairs) = ritz_pairs(
+                (&alpha, &beta),
+                &basis,
+                n,
+                last_beta,
+                shift,
+                wanted,
+                exhausted,
+            )? {
+                return Ok(pairs);
             }
             next_check = (j + step(j)).min(n);
         }
     }
+}
+
+/// Refuses `squared` = wᵀMw < 0 beyond round-off (of `mass_scale` = max |M_ii| times
+/// `w2` = wᵀw): M has a negative mass (no eigenproblem of a structure).
+fn positive_mass(squared: f64, mass_scale: f64, w2: f64) -> Result<(), SolverError> {
+    if squared < -1e-9 * mass_scale * w2 {
+        return Err(SolverError::Unstable {
+            what: "the mass matrix M".into(),
+            detail: format!(
+                "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Removes from x its components along the basis Q (n rows, column-major, M Q beside it),
+/// c = (MQ)ᵀ x, x −= Q c; again where the first pass removed most of x (Daniel, Gragg,
+/// Kaufman and Stewart's criterion: the norm fell below 1/√2 of what it was).
+fn orthogonalise(x: &mut [f64], basis: &[f64], m_basis: &[f64], n: usize) {
+    let j = basis.len() / n;
+    if j == 0 {
+        return;
+    }
+    let mut c = vec![0.0; j];
+    for pass in 0..2 {
+        let before = dot(x, x);
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut c, j, 1),
+            Accum::Replace,
+            MatRef::from_column_major_slice(m_basis, n, j).transpose(),
+            MatRef::from_column_major_slice(x, n, 1),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            MatMut::from_column_major_slice_mut(x, n, 1),
+            Accum::Add,
+            MatRef::from_column_major_slice(basis, n, j),
+            MatRef::from_column_major_slice(&c, j, 1),
+            -1.0,
+            Par::Seq,
+        );
+        if pass == 0 && dot(x, x) > 0.5 * before {
+            return;
+        }
+    }
+}
+
+/// The Ritz pairs of the Lanczos basis (its tridiagonal α, β and the residual's norm
+/// `last_beta`) where they are what `wanted` asks and converged, or where no more basis
+/// can come (`exhausted`, or the basis as large as the problem); otherwise `None`.
+fn ritz_pairs(
+    (alpha, beta): (&[f64], &[f64]),
+    basis: &[f64],
+    n: usize,
+    last_beta: f64,
+    shift: f64,
+    wanted: Wanted,
+    exhausted: bool,
+) -> Result<Option<Eigenpairs>, SolverError> {
+    let j = basis.len() / n;
+    let t = Mat::from_fn(j, j, |r, c| {
+        if r == c {
+            alpha[r]
+        } else if r + 1 == c || c + 1 == r {
+            beta[r.min(c)]
+        } else {
+            0.0
+        }
+    });
+    let eig = t
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| SolverError::Singular {
+            what: "Lanczos tridiagonal eigenproblem".into(),
+            detail: format!("{e:?}"),
+        })?;
+    let (theta, s) = (eig.S().column_vector(), eig.U());
+    // Largest θ = 1/(λ − σ) first: the lowest λ.
+    let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
+    let lambda = |i: usize| shift + 1.0 / theta[i];
+    let take = match wanted {
+        Wanted::Count(count) => count.min(order.len()),
+        Wanted::Below(limit) => {
+            (order.iter().take_while(|&&i| lambda(i) < limit).count() + 1).min(order.len())
+        }
+    };
+    let chosen = &order[..take];
+    let enough = match wanted {
+        Wanted::Count(count) => take == count.min(n),
+        Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
+    };
+    let converged = enough
+        && chosen
+            .iter()
+            .all(|&i| (last_beta * s[(j - 1, i)]).abs() <= TOLERANCE * theta[i]);
+    if converged || exhausted || j == n {
+        let selected = Mat::from_fn(j, take, |r, c| s[(r, chosen[c])]);
+        let mut vectors = Mat::<f64>::zeros(n, take);
+        matmul(
+            vectors.as_mut(),
+            Accum::Replace,
+            MatRef::from_column_major_slice(basis, n, j),
+            selected.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        return Ok(Some(Eigenpairs {
+            values: chosen.iter().map(|&i| lambda(i)).collect(),
+            vectors: (0..take)
+                .map(|c| vectors.col(c).iter().copied().collect())
+                .collect(),
+            iterations: j,
+        }));
+    }
+    Ok(None)
 }
 
 #[cfg(test)]
