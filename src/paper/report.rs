@@ -659,6 +659,24 @@ fn fig6(c: &Context) -> Vec<Block> {
             ]
         })
         .collect();
+    // What the table shows of the moving-mass models, in words.
+    let nsac_ran = c.plan.fig6_thetas.iter().any(|&t| {
+        c.fig5(MassModel::NsaC, t)
+            .is_some_and(|o| !o.unstable && !o.diverged)
+    });
+    let moving_mass_at_fig6 = if nsac_ran {
+        "The paper's NSA cannot be shown beyond its divergence; NSA-C's spectra, where it ran, \
+         are in the table."
+            .to_string()
+    } else {
+        format!(
+            "Neither the paper's NSA nor NSA-C can be shown at these speeds: with the whole span \
+             loaded each is past the moving mass's stability limit (ϑ ≈ {}), where the loaded \
+             bridge has no stable equilibrium, so no passage of theirs is run (`unst.`).",
+            c.stability_limit(MassModel::NsaC)
+                .map_or("-".into(), |l| format!("{l:.2}"))
+        )
+    };
     let vertical = c.r.base.facts.vertical_frequencies_hz();
     let ours = |i: usize, digits: usize| {
         vertical
@@ -689,15 +707,11 @@ fn fig6(c: &Context) -> Vec<Block> {
              at ϑ = 2.28 and 2.66 NSA shows peaks near {} Hz. Ours: the MFM \
              spectra peak at the first vertical mode ({} Hz) at the lower speeds; at the highest \
              speeds the passage is shorter than one fundamental period and the spectra (resolution \
-             1/T, a few tenths of a Hz) are broad. The paper's NSA cannot be shown beyond its divergence; \
-             NSA-C, which stays bounded, carries its energy into the higher vertical modes ({}, {}, \
-             {} Hz), the paper's qualitative point, at much larger amplitudes.",
+             1/T, a few tenths of a Hz) are broad. {}",
             PAPER_MATCHED_HZ[0],
             and_list(&paper),
             ours(0, 3),
-            ours(1, 2),
-            ours(2, 2),
-            ours(3, 2)
+            moving_mass_at_fig6
         )),
     ]
 }
@@ -790,9 +804,9 @@ fn figs7_9(c: &Context) -> Vec<Block> {
             "**Largest hanger DAF on the total force, as the paper measures it (the largest of the \
              per-hanger DAFs of Fig. 9): paper {PAPER_HANGER_DAF:.2}; ours {}.** The ratio of the largest force over all \
              hangers to the largest quasi-static one is far smaller: {}, since the hangers that carry \
-             the largest forces carry mostly post-tensioning. NSA-C's values above ϑ ≈ {} (here and \
-             in every force above) belong to a bridge past the centripetal stability limit of its \
-             frozen tangent during the transit: bounded, but not design values.",
+             the largest forces carry mostly post-tensioning. Where NSA and NSA-C show `div.`, none \
+             of their passages gave a value: above ϑ ≈ {} the loaded bridge is past the moving \
+             mass's stability limit, where no DAF is a design value and none is computed.",
             largest(c, hanger_total),
             largest(c, hanger_largest),
             c.stability_limit(MassModel::NsaC)
@@ -999,10 +1013,10 @@ fn fig10(c: &Context) -> Vec<Block> {
     }
     let t = &c.plan.thetas;
     blocks.push(Block::text(format!(
-        "The paper's tables compare against an NSA that is stable at every speed; ours diverges at the \
-         higher speeds for the longer strips on the literal scale (`div.` cells), so the comparison \
-         against NSA exists at the lower speeds only; the NSA-C tables show the size of the moving-mass effect where our \
-         consistent model stays bounded. At ϑ = {}-{} the paper's differences are a few per cent; \
+        "The paper's tables compare against an NSA that is stable at every speed; ours is past the \
+         moving mass's stability limit at the higher speeds for the longer strips on the literal \
+         scale (cells `-`), so the comparison against NSA exists at the lower speeds only; the NSA-C \
+         tables show the size of the moving-mass effect where the loaded bridge is stable. At ϑ = {}-{} the paper's differences are a few per cent; \
          ours are larger because on the literal scale these speeds are already past α ≈ {:.1}.",
         t[0],
         t.get(1).unwrap_or(&t[0]),
