@@ -9,7 +9,7 @@ use moving_load_series::moving_force_midspan_daf;
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
 use tiedarch::analyses::passage;
-use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::analyses::sweep::{Case, CaseStatus, Speed, Variant, run_case};
 use tiedarch::bridge::responses::Sample;
 use tiedarch::error::{Error, InputError, SolverError};
 use tiedarch::loads::moving_strip::MassModel;
@@ -35,7 +35,7 @@ fn dafs(v: &Variant, model: MassModel, alpha: f64, lp_ratio: f64, method: Method
         },
     };
     let (row, _) = run_case(v, &case, &|| false).unwrap();
-    assert_eq!(row.status, "ok", "{:?}", row.message);
+    assert_eq!(row.status, CaseStatus::Ok, "{:?}", row.message);
     assert_eq!(row.method, method.name());
     row.daf
 }

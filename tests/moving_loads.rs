@@ -10,7 +10,7 @@ mod moving_load_series;
 use moving_load_series::{moving_force_midspan_daf, moving_strip_midspan_daf};
 use std::sync::Arc;
 use tiedarch::analyses::passage::{self, PassageResult};
-use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::analyses::sweep::{Case, CaseStatus, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::{MassModel, MovingStrip};
@@ -279,10 +279,10 @@ fn long_strip_beyond_the_centripetal_buckling_speed_is_reported() {
             .0
     };
     let below = passage(0.7);
-    assert_eq!(below.status, "ok", "{:?}", below.message);
+    assert_eq!(below.status, CaseStatus::Ok, "{:?}", below.message);
     assert_eq!(below.stability_limit_mps, Some(limit));
     let above = passage(1.3);
-    assert_eq!(above.status, "unstable");
+    assert_eq!(above.status, CaseStatus::Unstable);
     let message = above.message.unwrap();
     assert!(message.contains("stability limit"), "{message}");
     assert!(above.daf.girder_u3_050.is_none() && above.steps == 0);

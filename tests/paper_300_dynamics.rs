@@ -4,7 +4,7 @@
 use std::sync::Arc;
 use tiedarch::analyses::dynamic_amplification::Dafs;
 use tiedarch::analyses::passage;
-use tiedarch::analyses::sweep::{Case, Speed, Variant, run_case};
+use tiedarch::analyses::sweep::{Case, CaseStatus, Speed, Variant, run_case};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::moving_strip::MassModel;
 use tiedarch::scenario::Method;
@@ -22,7 +22,7 @@ fn dafs(v: &Variant, model: MassModel, theta: f64, linearised: bool) -> (Dafs, f
         },
     };
     let (row, _) = run_case(v, &case, &|| false).unwrap();
-    assert_eq!(row.status, "ok", "{:?}", row.message);
+    assert_eq!(row.status, CaseStatus::Ok, "{:?}", row.message);
     (row.daf, row.dt_s)
 }
 
@@ -216,7 +216,7 @@ fn every_dafs_converges_in_mesh_where_the_strip_is_short_and_fast() {
                 integration: Integration::Linearised,
             };
             let (row, _) = run_case(v, &case, &|| false).unwrap();
-            assert_eq!(row.status, "ok", "{:?}", row.message);
+            assert_eq!(row.status, CaseStatus::Ok, "{:?}", row.message);
             row.daf
         })
         .collect();
@@ -312,7 +312,7 @@ fn reduced_against_direct(
             model.name(),
             reduced.modes
         );
-        if direct.status == "unstable" || reduced.status == "unstable" {
+        if direct.status == CaseStatus::Unstable || reduced.status == CaseStatus::Unstable {
             assert_eq!(direct.status, reduced.status, "{label}");
             assert!(reduced.daf.girder_u3_050.is_none(), "{label}");
             let limit = reduced.stability_limit_theta.unwrap();
@@ -320,8 +320,18 @@ fn reduced_against_direct(
             println!("{label}: unstable (limit ϑ = {limit:.3})");
             continue;
         }
-        assert_eq!(direct.status, "ok", "{label}: {:?}", direct.message);
-        assert_eq!(reduced.status, "ok", "{label}: {:?}", reduced.message);
+        assert_eq!(
+            direct.status,
+            CaseStatus::Ok,
+            "{label}: {:?}",
+            direct.message
+        );
+        assert_eq!(
+            reduced.status,
+            CaseStatus::Ok,
+            "{label}: {:?}",
+            reduced.message
+        );
         let worst = every_daf(&direct.daf)
             .into_iter()
             .zip(every_daf(&reduced.daf))

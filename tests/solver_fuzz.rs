@@ -20,7 +20,7 @@ use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use tiedarch::analyses::passage::ModalFacts;
-use tiedarch::analyses::sweep::{self, Case, Row, Speed, Variant};
+use tiedarch::analyses::sweep::{self, Case, CaseStatus, Row, Speed, Variant};
 use tiedarch::analyses::{modal, static_live};
 use tiedarch::bridge::prestressed::PrestressedBridge;
 use tiedarch::error::Error;
@@ -202,20 +202,19 @@ fn check_row(input: &Input, what: &str, row: &Row, max_steps: usize, tally: &mut
         row.steps
     );
     match row.status {
-        "ok" => tally.results += 1,
-        "diverged" => {
+        CaseStatus::Ok => tally.results += 1,
+        CaseStatus::Diverged => {
             assert!(row.message.is_some(), "{what}: diverged without a reason");
             tally.diverged += 1;
         }
-        "unstable" => tally.unstable += 1,
-        other => panic!("{what}: status {other}"),
+        CaseStatus::Unstable => tally.unstable += 1,
     }
     tally.steps += row.steps;
     let message = row.message.as_deref().unwrap_or("");
     log(
         input,
         what,
-        &format!("{} in {} steps {message}", row.status, row.steps),
+        &format!("{} in {} steps {message}", row.status.name(), row.steps),
     );
 }
 

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use tiedarch::analyses::bridge_code::{self, Member};
 use tiedarch::analyses::envelope::{self, EnvelopeSpec};
 use tiedarch::analyses::passage;
-use tiedarch::analyses::sweep::Variant;
+use tiedarch::analyses::sweep::{CaseStatus, Variant};
 use tiedarch::loads::MovingLoad;
 use tiedarch::loads::axle_train::{Axle, AxleTrain};
 use tiedarch::loads::moving_strip::MassModel;
@@ -328,7 +328,7 @@ fn envelope_on_the_beam() {
     assert!((m.phi2 - bridge_code::phi2(30.0)).abs() < 1e-12);
     assert!(m.lm71_static > 0.0);
     for p in &e.points {
-        assert_eq!(p.status, "ok");
+        assert_eq!(p.status, CaseStatus::Ok);
         assert!(p.acceleration_mps2.is_finite() && p.acceleration_mps2 > 0.0);
         assert!(p.daf.girder_u3_050.unwrap() > 0.9);
     }

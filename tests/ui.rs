@@ -8,7 +8,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use std::time::Duration;
 use tiedarch::analyses::passage;
-use tiedarch::analyses::sweep::{self, Case, Speed, Variant};
+use tiedarch::analyses::sweep::{self, Case, CaseStatus, Speed, Variant};
 use tiedarch::app::code_check::EnvelopeInputs;
 use tiedarch::app::load_choice::LoadChoice;
 use tiedarch::app::model_choice::MassModel;
@@ -466,7 +466,7 @@ fn the_code_check_runs_an_envelope_and_names_what_governs() {
     let snap = h.state().solver.latest();
     let envelope = h.state().code_check.envelope(&snap).expect("an envelope");
     assert_eq!(envelope.points.len(), 20);
-    assert!(envelope.points.iter().all(|p| p.status == "ok"));
+    assert!(envelope.points.iter().all(|p| p.status == CaseStatus::Ok));
     // The verdict is the largest utilisation of all the checks.
     let governing = envelope.checks.first().expect("a check").clone();
     assert!(

@@ -14,7 +14,7 @@
 use super::bridge_code::{self, MarkedSpeed, Member, RealTrain};
 use super::dynamic_amplification::{self, Dafs};
 use super::passage;
-use super::sweep::Variant;
+use super::sweep::{CaseStatus, Variant};
 use crate::bridge::responses::Sample;
 use crate::error::{Error, InputError, SolverError};
 use crate::loads::moving_strip::MassModel;
@@ -91,9 +91,8 @@ pub struct Point {
     pub speed_mps: f64,
     /// km/h.
     pub kmh: f64,
-    /// "ok" or "diverged".
-    #[serde(deserialize_with = "super::read_back::interned")]
-    pub status: super::read_back::Name,
+    /// How its passage ended (ok or diverged).
+    pub status: CaseStatus,
     /// Why it diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
@@ -273,7 +272,11 @@ pub fn run_point(
         train: train.name.clone(),
         speed_mps: speed,
         kmh: speed * 3.6,
-        status: if diverged.is_some() { "diverged" } else { "ok" },
+        status: if diverged.is_some() {
+            CaseStatus::Diverged
+        } else {
+            CaseStatus::Ok
+        },
         message: diverged.map(|e| e.to_string()),
         daf,
         dynamic,
@@ -485,13 +488,17 @@ fn envelope_of(points: &[Point], speeds: &[f64]) -> Vec<Point> {
         .map(|&v| {
             let at: Vec<&Point> = points
                 .iter()
-                .filter(|p| p.speed_mps == v && p.status == "ok")
+                .filter(|p| p.speed_mps == v && p.status == CaseStatus::Ok)
                 .collect();
             let mut e = Point {
                 train: "envelope".into(),
                 speed_mps: v,
                 kmh: v * 3.6,
-                status: if at.is_empty() { "diverged" } else { "ok" },
+                status: if at.is_empty() {
+                    CaseStatus::Diverged
+                } else {
+                    CaseStatus::Ok
+                },
                 message: None,
                 daf: Dafs::default(),
                 dynamic: Maxima::default(),
@@ -537,7 +544,10 @@ fn envelope_of(points: &[Point], speeds: &[f64]) -> Vec<Point> {
 
 /// Every check's worst utilisation over the points, the largest first.
 fn checks(points: &[Point], members: &[MemberCode]) -> Vec<Check> {
-    let ok: Vec<&Point> = points.iter().filter(|p| p.status == "ok").collect();
+    let ok: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.status == CaseStatus::Ok)
+        .collect();
     let worst = |what: String, f: &dyn Fn(&Point) -> f64| -> Option<Check> {
         ok.iter()
             .map(|p| (f(p), *p))
@@ -618,7 +628,7 @@ fn csv_fields(p: &Point) -> Vec<String> {
         p.train.clone(),
         format!("{:.4}", p.speed_mps),
         format!("{:.3}", p.kmh),
-        p.status.to_string(),
+        p.status.name().to_string(),
     ];
     let tail = [
         format!("{:.5}", p.acceleration_mps2),

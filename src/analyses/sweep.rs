@@ -211,15 +211,37 @@ pub struct Row {
     /// The same as ϑ (tied-arch scenarios).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability_limit_theta: Option<f64>,
-    /// "ok", "diverged", or "unstable" (a whole-span strip past the stability limit: not
-    /// run).
-    #[serde(deserialize_with = "super::read_back::interned")]
-    pub status: super::read_back::Name,
+    /// How the case ended.
+    pub status: CaseStatus,
     /// Why it diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
     /// Wall-clock time of the passage, s.
     pub wall_s: f64,
+}
+
+/// How a case (a passage of a sweep or an envelope) ended; written as `ok`, `diverged`
+/// or `unstable` in the CSV and JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CaseStatus {
+    /// It ran to its end: its DAFs are results.
+    Ok,
+    /// Its response diverged (the row's message says where and why).
+    Diverged,
+    /// A whole-span strip past the moving mass's stability limit: not run.
+    Unstable,
+}
+
+impl CaseStatus {
+    /// Its name in the CSV and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Diverged => "diverged",
+            Self::Unstable => "unstable",
+        }
+    }
 }
 
 /// The grid A, A + STEP, … up to B (B included where the steps reach it within a tenth
@@ -327,7 +349,11 @@ impl CaseRun {
             peaks: Vec::new(),
             stability_limit_mps: stability_limit,
             stability_limit_theta: stability_limit.zip(speed_scale).map(|(c, s)| c / s),
-            status: if unstable.is_some() { "unstable" } else { "ok" },
+            status: if unstable.is_some() {
+                CaseStatus::Unstable
+            } else {
+                CaseStatus::Ok
+            },
             message: unstable.map(|c| format!(
                 "beyond the moving mass's stability limit with the whole span loaded, c = {c:.1} m/s{}: past it the centripetal term λc² leaves the loaded bridge no stable equilibrium, so no DAF is a design value (none computed)",
                 speed_scale.map_or(String::new(), |s| format!(" (ϑ = {:.3})", c / s))
@@ -393,7 +419,7 @@ impl CaseRun {
         if self.unstable.is_none()
             && let Some(e) = &result.diverged
         {
-            row.status = "diverged";
+            row.status = CaseStatus::Diverged;
             row.message = Some(e.to_string());
         }
         row.wall_s = result.wall_s;
@@ -422,7 +448,7 @@ fn csv_fields(r: &Row) -> [String; 25] {
         format!("{:.3}", r.kmh),
         format!("{}", r.lp_ratio),
         format!("{:.5}", r.alpha),
-        r.status.to_string(),
+        r.status.name().to_string(),
         o(d.girder_u3_050),
         o(d.girder_u3_075),
         o(d.arch_u3_crown),

@@ -15,7 +15,7 @@ use crate::analyses::bridge_code::Member;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::analyses::envelope::{self, EnvelopeSpec};
 use crate::analyses::envelope::{Envelope, Point};
-use crate::analyses::sweep::grid;
+use crate::analyses::sweep::{CaseStatus, grid};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::loads::{
     moving_strip::MassModel,
@@ -386,7 +386,7 @@ fn run_button(ui: &mut egui::Ui, _check: &mut CodeCheck, _snap: &Snapshot) {
 fn series(points: &[Point], value: impl Fn(&Point) -> Option<f64>) -> Vec<[f64; 2]> {
     points
         .iter()
-        .filter(|p| p.status == "ok")
+        .filter(|p| p.status == CaseStatus::Ok)
         .filter_map(|p| value(p).filter(|v| v.is_finite()).map(|v| [p.kmh, v]))
         .collect()
 }
@@ -566,7 +566,11 @@ fn verdict_ui(ui: &mut egui::Ui, e: &Envelope, wall: Option<f64>) {
             .wrap(),
         );
     }
-    let diverged = e.points.iter().filter(|p| p.status != "ok").count();
+    let diverged = e
+        .points
+        .iter()
+        .filter(|p| p.status != CaseStatus::Ok)
+        .count();
     let wall = wall.map_or(String::new(), |w| format!(" in {w:.0} s"));
     ui.small(format!(
         "{} passages ({} diverged){wall}; band {:.0} Hz; resolved to {:.1} Hz",

@@ -14,7 +14,7 @@ use super::load_choice::LoadChoice;
 use super::solver::{CurveProgress, DafPoint};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::analyses::sweep;
-use crate::analyses::sweep::{Case, CaseRun, Row, Speed, Variant};
+use crate::analyses::sweep::{Case, CaseRun, CaseStatus, Row, Speed, Variant};
 use crate::error::Error;
 use crate::loads::axle_train::Axle;
 use crate::loads::moving_strip::MassModel;
@@ -116,7 +116,7 @@ impl Point {
     /// The case's row as a curve point (None where it was not run or diverged: the curve
     /// has a gap there).
     fn of(&self, row: &Row) -> Option<DafPoint> {
-        (row.status == "ok").then(|| DafPoint {
+        (row.status == CaseStatus::Ok).then(|| DafPoint {
             model: self.model,
             theta: self.theta,
             dafs: row.daf.clone(),

@@ -216,6 +216,9 @@ pub struct CurveProgress {
     pub total: usize,
 }
 
+/// How often the acceleration views are recomputed while a passage plays, s.
+const ACCELERATION_VIEW_INTERVAL_S: f64 = 0.5;
+
 /// The spectrum tab's view of one girder point's acceleration record: computed on the
 /// worker thread when the record grows, so the UI thread only draws it.
 #[derive(Debug, Clone, Default)]
@@ -918,6 +921,8 @@ struct Worker {
     rate: f64,
     steps_since_publish: usize,
     last_publish: Instant,
+    /// When the acceleration views were last computed, and the history's length then.
+    accelerations_at: (Instant, usize),
     /// The DAF curves of the current bridge and load, while they are computed.
     curves: Option<Curves>,
     curve_driver: CurveDriver,
@@ -951,6 +956,7 @@ impl Worker {
             rate: DEFAULT_PLAYBACK_RATE,
             steps_since_publish: 0,
             last_publish: Instant::now(),
+            accelerations_at: (Instant::now(), 0),
             curves: None,
             curve_driver,
             curve_points: Vec::new(),
@@ -1356,17 +1362,26 @@ impl Worker {
             s.displacement = Arc::new(state.displacement);
             s.history = Arc::new(run.history.clone());
             s.reference = Arc::clone(&run.reference);
-            // A few FFTs of the record per publication (at most 60 a second), here rather
-            // than in every frame of the UI.
-            let band_hz = s
-                .facts
-                .as_ref()
-                .map(|f| bridge_code::acceleration_band_hz(&f.vertical_frequencies_hz()));
-            let h = &s.history;
-            s.accelerations = Arc::new(
-                [&h.girder_acc_050, &h.girder_acc_075]
-                    .map(|a| AccelerationView::of(a, s.dt, band_hz)),
-            );
+            // Four FFTs of the whole record, here rather than in every frame of the UI: at
+            // every publication while paused, every ACCELERATION_VIEW_INTERVAL_S while
+            // playing (in the browser the worker steps in the frame), and at once for a new
+            // record.
+            let (at, len) = self.accelerations_at;
+            let due = !self.playing
+                || s.history.t.len() < len
+                || now.duration_since(at).as_secs_f64() >= ACCELERATION_VIEW_INTERVAL_S;
+            if due {
+                let band_hz = s
+                    .facts
+                    .as_ref()
+                    .map(|f| bridge_code::acceleration_band_hz(&f.vertical_frequencies_hz()));
+                let h = &s.history;
+                s.accelerations = Arc::new(
+                    [&h.girder_acc_050, &h.girder_acc_075]
+                        .map(|a| AccelerationView::of(a, s.dt, band_hz)),
+                );
+                self.accelerations_at = (now, h.t.len());
+            }
         }
         let s = &mut self.snapshot;
         s.serial += 1;

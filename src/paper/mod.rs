@@ -15,7 +15,7 @@ pub mod report;
 use crate::analyses::dynamic_amplification::{Dafs, Distributions};
 use crate::analyses::modal::Mode;
 use crate::analyses::passage::Peak;
-use crate::analyses::sweep::{self, Case, Speed, Variant};
+use crate::analyses::sweep::{self, Case, CaseStatus, Speed, Variant};
 use crate::atomic_file::write_atomically;
 use crate::error::{Error, InputError};
 use crate::loads::moving_strip::MassModel;
@@ -236,7 +236,7 @@ fn outcome(job: &Job, key: String, variant: &Variant) -> Result<Outcome, Error> 
         solver: job.solver.name().to_string(),
         f1_hz: variant.facts.first_vertical_hz,
         diverged,
-        unstable: row.status == "unstable",
+        unstable: row.status == CaseStatus::Unstable,
         stability_limit_theta: row.stability_limit_theta,
         failed: None,
         diverged_at_s: diverged.then(|| result.history.last().map_or(0.0, |s| s.time)),
