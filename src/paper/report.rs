@@ -264,6 +264,17 @@ impl<'a> Context<'a> {
         t.get(1).map_or(0.0, |b| b - t[0])
     }
 
+    /// What a model shows where it has no value over the Figs. 7-9 speeds: `unst.` where
+    /// every one is past the moving mass's stability limit, else `div.`.
+    fn none_label(&self, m: MassModel) -> &'static str {
+        let unstable = |&t: &f64| self.fig5(m, t).is_some_and(|o| o.unstable);
+        if self.plan.high_thetas.iter().all(unstable) {
+            "unst."
+        } else {
+            "div."
+        }
+    }
+
     /// The largest value of a model over the Figs. 7-9 speeds, and its ϑ.
     fn best(&self, m: MassModel, v: Value) -> Option<(f64, f64)> {
         self.plan
@@ -721,13 +732,18 @@ fn largest(c: &Context, v: Value) -> String {
     MODELS
         .iter()
         .map(|&m| {
-            c.best(m, v)
-                .map_or(format!("{} div.", m.name().to_uppercase()), |(x, t)| {
-                    format!("{} {x:.2} (ϑ = {t})", m.name().to_uppercase())
-                })
+            c.best(m, v).map_or(
+                format!("{} {}", m.name().to_uppercase(), c.none_label(m)),
+                |(x, t)| format!("{} {x:.2} (ϑ = {t})", m.name().to_uppercase()),
+            )
         })
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// `s` ending in a full stop (one only, where it ends in an abbreviation such as `unst.`).
+fn full_stop(s: String) -> String {
+    if s.ends_with('.') { s } else { s + "." }
 }
 
 /// Figs. 7-9: the largest DAFs over the members and the paper's printed differences.
@@ -738,7 +754,7 @@ fn figs7_9(c: &Context) -> Vec<Block> {
             let mut row = vec![(*name).to_string()];
             row.extend(MODELS.iter().map(|&m| {
                 c.best(m, *v)
-                    .map_or("div.".into(), |(x, t)| format!("{x:.2} ({t})"))
+                    .map_or(c.none_label(m).into(), |(x, t)| format!("{x:.2} ({t})"))
             }));
             row
         })
@@ -802,12 +818,12 @@ fn figs7_9(c: &Context) -> Vec<Block> {
         ),
         Block::text(format!(
             "**Largest hanger DAF on the total force, as the paper measures it (the largest of the \
-             per-hanger DAFs of Fig. 9): paper {PAPER_HANGER_DAF:.2}; ours {}.** The ratio of the largest force over all \
+             per-hanger DAFs of Fig. 9): paper {PAPER_HANGER_DAF:.2}; ours {}** The ratio of the largest force over all \
              hangers to the largest quasi-static one is far smaller: {}, since the hangers that carry \
-             the largest forces carry mostly post-tensioning. Where NSA and NSA-C show `div.`, none \
-             of their passages gave a value: above ϑ ≈ {} the loaded bridge is past the moving \
-             mass's stability limit, where no DAF is a design value and none is computed.",
-            largest(c, hanger_total),
+             the largest forces carry mostly post-tensioning. `unst.`: every passage of the model \
+             at these speeds is past the moving mass's stability limit (ϑ ≈ {} with the whole span \
+             loaded), where no DAF is a design value and none is computed.",
+            full_stop(largest(c, hanger_total)),
             largest(c, hanger_largest),
             c.stability_limit(MassModel::NsaC)
                 .map_or("-".into(), |l| format!("{l:.2}"))
