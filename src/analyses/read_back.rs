@@ -9,7 +9,7 @@ use serde::{Deserialize, Deserializer};
 pub type Name = &'static str;
 
 /// Deserialises a name written from a `&'static str` field back into one: the few distinct
-/// names (models, methods, statuses) are interned once each.
+/// names (models, methods) are interned once each.
 pub fn interned<'de, D: Deserializer<'de>>(d: D) -> Result<&'static str, D::Error> {
     use std::collections::BTreeSet;
     use std::sync::{Mutex, OnceLock};

@@ -467,3 +467,17 @@ fn csv_fields(r: &Row) -> [String; 25] {
         r.modes.map_or(String::new(), |m| m.to_string()),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::CaseStatus;
+
+    #[test]
+    fn a_case_status_is_written_by_the_same_name_in_the_csv_and_the_json() {
+        for status in [CaseStatus::Ok, CaseStatus::Diverged, CaseStatus::Unstable] {
+            let json = serde_json::to_string(&status).unwrap();
+            assert_eq!(json, format!("\"{}\"", status.name()));
+            assert_eq!(serde_json::from_str::<CaseStatus>(&json).unwrap(), status);
+        }
+    }
+}
