@@ -8,9 +8,13 @@
 //! top-level module, so a top-level module file may use `super::` only inside an inline
 //! `mod` (its tests).
 
+#[path = "support/rust_source.rs"]
+mod rust_source;
+
+use rust_source::{rust_files, split};
 use std::collections::BTreeSet;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The layers, lowest first: a module may name the modules of its own layer and of the
 /// layers below it. Every top-level module of `src/` (a `src/<name>.rs` or a `src/<name>/`)
@@ -59,115 +63,6 @@ fn front_end_start() -> usize {
         .iter()
         .position(|(name, _)| *name == FIRST_FRONT_END)
         .expect("FIRST_FRONT_END names a layer")
-}
-
-/// Every `.rs` file under `dir`.
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in fs::read_dir(dir).expect("src/ is readable") {
-        let path = entry.expect("a directory entry").path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
-}
-
-/// The code of a file with its comments (line, doc and block) and the contents of its
-/// string and character literals blanked out, lines kept: a `//` or a path inside a literal
-/// is no comment and no import.
-fn without_comments(text: &str) -> String {
-    let c: Vec<char> = text.chars().collect();
-    let mut out = String::with_capacity(text.len());
-    let mut i = 0;
-    while i < c.len() {
-        let next = c.get(i + 1).copied();
-        if c[i] == '/' && next == Some('/') {
-            while i < c.len() && c[i] != '\n' {
-                i += 1;
-            }
-        } else if c[i] == '/' && next == Some('*') {
-            let mut depth = 0;
-            while i < c.len() {
-                if c[i] == '/' && c.get(i + 1) == Some(&'*') {
-                    depth += 1;
-                    i += 2;
-                } else if c[i] == '*' && c.get(i + 1) == Some(&'/') {
-                    depth -= 1;
-                    i += 2;
-                    if depth == 0 {
-                        break;
-                    }
-                } else {
-                    if c[i] == '\n' {
-                        out.push('\n');
-                    }
-                    i += 1;
-                }
-            }
-        } else if c[i] == 'r'
-            && matches!(next, Some('"' | '#'))
-            && !is_ident(c.get(i.wrapping_sub(1)))
-        {
-            // A raw string r#"..."#: to the quote followed by as many hashes.
-            let hashes = c[i + 1..].iter().take_while(|&&h| h == '#').count();
-            let open = i + 1 + hashes;
-            if c.get(open) != Some(&'"') {
-                out.push(c[i]);
-                i += 1;
-                continue;
-            }
-            let mut j = open + 1;
-            while j < c.len()
-                && !(c[j] == '"'
-                    && c[j + 1..]
-                        .iter()
-                        .take(hashes)
-                        .filter(|&&h| h == '#')
-                        .count()
-                        == hashes)
-            {
-                j += 1;
-            }
-            let end = (j + 1 + hashes).min(c.len());
-            out.extend(blanked(&c[i..end]));
-            i = end;
-        } else if c[i] == '"' {
-            let mut j = i + 1;
-            while j < c.len() && c[j] != '"' {
-                j += if c[j] == '\\' { 2 } else { 1 };
-            }
-            let end = (j + 1).min(c.len());
-            out.extend(blanked(&c[i..end]));
-            i = end;
-        } else if c[i] == '\'' && (next == Some('\\') || c.get(i + 2) == Some(&'\'')) {
-            // A character literal ('"', '\''), not a lifetime.
-            let mut j = i + 1;
-            if c[j] == '\\' {
-                j += 2;
-            }
-            while j < c.len() && c[j] != '\'' {
-                j += 1;
-            }
-            let end = (j + 1).min(c.len());
-            out.extend(&c[i..end]);
-            i = end;
-        } else {
-            out.push(c[i]);
-            i += 1;
-        }
-    }
-    out
-}
-
-/// A literal with everything but its line breaks made spaces: no path inside it is code.
-fn blanked(literal: &[char]) -> impl Iterator<Item = char> + '_ {
-    literal.iter().map(|&c| if c == '\n' { '\n' } else { ' ' })
-}
-
-/// Whether `c` is part of an identifier.
-fn is_ident(c: Option<&char>) -> bool {
-    c.is_some_and(|c| c.is_alphanumeric() || *c == '_')
 }
 
 /// The identifier at the start of `text`.
@@ -253,7 +148,7 @@ fn root_super(code: &str) -> Option<usize> {
 fn violations(src: &Path) -> Vec<String> {
     let front_end = front_end_start();
     let mut files = Vec::new();
-    rust_files(src, &mut files);
+    rust_files(src, &[], &mut files);
     files.sort();
     let mut found = Vec::new();
     for file in &files {
@@ -268,7 +163,7 @@ fn violations(src: &Path) -> Vec<String> {
             ));
             continue;
         };
-        let code = without_comments(&fs::read_to_string(file).expect("a readable file"));
+        let code = split(&fs::read_to_string(file).expect("a readable file")).code;
         if own && let Some(line) = root_super(&code) {
             found.push(format!(
                 "{shown}:{line}: `super::` from a top-level module: write `crate::`"
@@ -327,14 +222,15 @@ fn every_listed_module_exists_once() {
 
 #[test]
 fn the_parser_sees_every_form_of_path() {
-    let code = without_comments(
+    let code = split(
         "use crate::{error::Error, model::{self, Model}};\n\
          // use crate::app::style;\n\
          /// [`crate::render::scene`]\n\
          let s = \"// not a comment\"; let q = '\"'; let x = crate::loads::MovingLoad::Strip;\n\
          let r = r#\"crate::app \" // \"#; let y: crate::numerics::X<'_>;\n\
          fn f() -> $crate::paper::X {}\n",
-    );
+    )
+    .code;
     let names: Vec<String> = named_modules(&code, "crate::")
         .into_iter()
         .map(|(n, _)| n)

@@ -4,6 +4,7 @@
 
 pub mod code_check;
 pub mod curves;
+pub mod fonts;
 pub mod load_choice;
 pub mod model_choice;
 pub mod panels;
@@ -255,19 +256,7 @@ impl TiedArchApp {
     /// Builds the app: installs the wgpu pipeline and starts the solver thread.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> std::io::Result<Self> {
         let gpu = view3d::install(cc);
-        // DejaVu Sans after egui's fonts, for the paper's ϑ (U+03D1) they lack.
-        let fallback = |family| egui::epaint::text::InsertFontFamily {
-            family,
-            priority: egui::epaint::text::FontPriority::Lowest,
-        };
-        cc.egui_ctx.add_font(egui::epaint::text::FontInsert::new(
-            "DejaVuSans",
-            egui::FontData::from_static(crate::fonts::DEJAVU_SANS),
-            vec![
-                fallback(egui::FontFamily::Proportional),
-                fallback(egui::FontFamily::Monospace),
-            ],
-        ));
+        fonts::install_fallback(&cc.egui_ctx);
         let ctx = cc.egui_ctx.clone();
         let solver = SolverHandle::spawn(
             options.scenario.clone(),

@@ -100,7 +100,7 @@ pub fn start() {
                         |rs| format!("{:?}", rs.adapter.get_info().backend),
                     );
                     STATE.with_borrow_mut(|s| s.backend = backend);
-                    cc.egui_ctx.set_fonts(fonts());
+                    cc.egui_ctx.set_fonts(super::fonts::page_fonts());
                     let mut options = AppOptions::paper_300()?;
                     options.autoplay = !paused;
                     let app = TiedArchApp::new(cc, options)?;
@@ -377,31 +377,4 @@ fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect
             ),
         );
     }
-}
-
-/// egui's default fonts without its monospace Hack (309 KB of wasm): Ubuntu-Light for both
-/// families, then the icons egui draws with, as egui's defaults order them. The page's
-/// monospace text (the train editor) is then proportional.
-fn fonts() -> egui::FontDefinitions {
-    use egui::{FontData, FontFamily, FontTweak};
-    let mut fonts = egui::FontDefinitions::empty();
-    fonts.font_data.insert(
-        "Ubuntu-Light".into(),
-        Arc::new(FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)),
-    );
-    fonts.font_data.insert(
-        "egui-icons".into(),
-        Arc::new(
-            FontData::from_static(epaint_default_fonts::EGUI_ICONS).tweak(FontTweak {
-                scale: 0.90,
-                ..Default::default()
-            }),
-        ),
-    );
-    for family in [FontFamily::Proportional, FontFamily::Monospace] {
-        fonts
-            .families
-            .insert(family, vec!["Ubuntu-Light".into(), "egui-icons".into()]);
-    }
-    fonts
 }
