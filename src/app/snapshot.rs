@@ -114,6 +114,52 @@ pub struct ViewTimes {
     pub render_ms: (f64, f64),
 }
 
+/// A passage stopped where its request says, its members sampled once (as the window
+/// samples them) and an offscreen device with the view's pipeline: the 3D view built and
+/// rendered again and again, for the renderer's benchmarks (`tiedarch snapshot --bench`,
+/// `benches/view3d.rs`).
+pub struct ViewRig {
+    request: SnapshotRequest,
+    snap: Snapshot,
+    field: MemberField,
+    gpu: Offscreen,
+}
+
+impl ViewRig {
+    /// Runs the request's passage headless to its stop and opens the device with at most
+    /// `max_samples` MSAA samples (1: none).
+    pub fn new(request: &SnapshotRequest, max_samples: u32) -> Result<Self, String> {
+        let snap = passage(request)?;
+        let bridge = snap.bridge.as_ref().ok_or("no bridge was built")?;
+        let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
+        let gpu = Offscreen::new(max_samples).map_err(|e| e.to_string())?;
+        Ok(Self {
+            request: request.clone(),
+            snap,
+            field,
+            gpu,
+        })
+    }
+
+    /// The view's triangles and camera matrix, built from the stopped state.
+    pub fn build(&self) -> (Frame, glam::Mat4) {
+        frame_of(&self.snap, &self.request, &self.field)
+    }
+
+    /// Renders a built view at the request's size and waits for the GPU.
+    pub fn render(&mut self, frame: &Frame, view_proj: glam::Mat4) -> Result<(), String> {
+        let (w, h) = (self.request.width, self.request.height);
+        self.gpu
+            .draw(frame, view_proj, w, h)
+            .map_err(|e| e.to_string())
+    }
+
+    /// MSAA samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.gpu.samples()
+    }
+}
+
 /// Runs the passage headless, then builds and renders its view `frames` times (after one
 /// untimed frame) with at most `max_samples` MSAA samples, for the renderer's benchmark
 /// (`tiedarch snapshot --bench`).
@@ -122,14 +168,9 @@ pub fn bench(
     frames: usize,
     max_samples: u32,
 ) -> Result<ViewTimes, String> {
-    let snap = passage(request)?;
-    let bridge = snap.bridge.as_ref().ok_or("no bridge was built")?;
-    let field = MemberField::new(&bridge.model, &bridge.dead.solution.q);
-    let mut gpu = Offscreen::new(max_samples).map_err(|e| e.to_string())?;
-    let (w, h) = (request.width, request.height);
-    let (frame, view_proj) = frame_of(&snap, request, &field);
-    gpu.draw(&frame, view_proj, w, h)
-        .map_err(|e| e.to_string())?;
+    let mut rig = ViewRig::new(request, max_samples)?;
+    let (frame, view_proj) = rig.build();
+    rig.render(&frame, view_proj)?;
     let stats = |v: &[f64]| {
         let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
         (mean, v.iter().copied().fold(0.0, f64::max))
@@ -137,17 +178,16 @@ pub fn bench(
     let (mut build, mut render) = (Vec::new(), Vec::new());
     for _ in 0..frames.max(1) {
         let t0 = web_time::Instant::now();
-        let (frame, view_proj) = frame_of(&snap, request, &field);
+        let (frame, view_proj) = rig.build();
         let t1 = web_time::Instant::now();
-        gpu.draw(&frame, view_proj, w, h)
-            .map_err(|e| e.to_string())?;
+        rig.render(&frame, view_proj)?;
         build.push((t1 - t0).as_secs_f64() * 1e3);
         render.push(t1.elapsed().as_secs_f64() * 1e3);
     }
     Ok(ViewTimes {
         frames: build.len(),
         triangles: frame.vertices.len() / 3,
-        samples: gpu.samples(),
+        samples: rig.samples(),
         build_ms: stats(&build),
         render_ms: stats(&render),
     })
