@@ -5,15 +5,21 @@
 //!
 //! The operator (K − σM)⁻¹M is self-adjoint in the M inner product and its largest
 //! eigenvalues θ = 1/(λ − σ) belong to the eigenvalues λ nearest the shift σ. Lanczos runs
-//! on it in the M inner product with full reorthogonalisation, using the one sparse
+//! on it in the M inner product with partial reorthogonalisation, using the one sparse
 //! factorisation of K − σM; the Ritz pairs of the tridiagonal matrix are accepted when
 //! their residual bound |β_j s_ji| is below the tolerance.
 
 use super::linear::{LinearSolver, add_scaled, diagonal, dot, multiply};
 use crate::assembly::SparseMatrix;
 use crate::error::SolverError;
+use faer::diag::{DiagMut, DiagRef};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{
+    ComputeEigenvectors, SelfAdjointEvdParams, self_adjoint_evd_scratch,
+    tridiagonal_self_adjoint_evd,
+};
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
 
 /// Relative residual bound of an accepted Ritz value θ: |β_j s_ji| ≤ TOLERANCE · θ.
 pub const TOLERANCE: f64 = 1e-10;
@@ -27,6 +33,8 @@ pub struct Eigenpairs {
     pub vectors: Vec<Vec<f64>>,
     /// Lanczos steps (solves) taken.
     pub iterations: usize,
+    /// Of those, the steps whose new vector was orthogonalised against the whole basis.
+    pub reorthogonalised: usize,
 }
 
 /// A deterministic start vector weighted by the mass diagonal.
@@ -85,9 +93,10 @@ pub fn lowest_modes(
 /// The eigenpairs of K φ = ω² M φ above the shift σ that `wanted` names, ascending, of
 /// those in `subspace`.
 ///
-/// The Lanczos basis Q and M Q are kept as column-major matrices, so that the full
+/// The Lanczos basis Q and M Q are kept as column-major matrices, so that the
 /// reorthogonalisation (classical Gram-Schmidt, twice) and the Ritz vectors are dense
-/// matrix products.
+/// matrix products. The basis is reorthogonalised where Simon's estimates say it has lost
+/// semi-orthogonality ([`Orthogonality`]), not at every step.
 pub fn lanczos(
     k: &SparseMatrix,
     m: &SparseMatrix,
@@ -99,8 +108,8 @@ pub fn lanczos(
     let mut solver = LinearSolver::new();
     let factorization =
         solver.factor_symmetric(&add_scaled(k, -shift, m), "shifted stiffness K − σM")?;
-    let op = |x: &[f64]| {
-        let mut y = multiply(m, x);
+    // The operator applied to x given M x (the basis keeps M q beside q).
+    let op = |mut y: Vec<f64>| {
         factorization.solve_in_place(&mut y);
         if let Subspace::Invariant(project) = subspace {
             project(&mut y);
@@ -112,7 +121,7 @@ pub fn lanczos(
     let mut m_basis: Vec<f64> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
-    let fresh = |seed: u64| op(&start_vector(m, seed));
+    let fresh = |seed: u64| op(multiply(m, &start_vector(m, seed)));
     let mut w = fresh(0);
     let mut seed = 1;
     let step = |j: usize| match wanted {
@@ -129,19 +138,50 @@ pub fn lanczos(
     // and the fresh starts tried since the last new direction.
     let (mut restarted, mut attempts) = (false, 0);
     let mass_scale = diagonal(m).iter().fold(0.0_f64, |a, &d| a.max(d.abs()));
+    // Simon's estimates of the basis's loss of orthogonality (partial reorthogonalisation).
+    let mut orthogonality = Orthogonality::default();
+    let mut reorthogonalised = 0;
     loop {
-        orthogonalise(&mut w, &basis, &m_basis, n);
-        let mw = multiply(m, &w);
-        let squared = dot(&w, &mw);
+        // A fresh start, and the second vector of a pair, are orthogonalised in full; any
+        // other where the estimates say its orthogonality to the basis is lost.
+        let forced = basis.is_empty() || restarted || orthogonality.second;
+        // A fresh start's M-norm before it is orthogonalised.
+        let fresh_norm = restarted.then(|| dot(&w, &multiply(m, &w)).max(0.0).sqrt());
+        if forced {
+            orthogonalise(&mut w, &basis, &m_basis, n);
+            reorthogonalised += 1;
+        }
+        let mut mw = multiply(m, &w);
+        let mut squared = dot(&w, &mw);
+        let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let mut estimates = None;
+        if !forced {
+            // ‖A‖ estimated by the tridiagonal's largest entry.
+            let operator = beta.iter().fold(scale, |a, x| a.max(x.abs()));
+            let next = orthogonality.next((&alpha, &beta), squared.max(0.0).sqrt(), operator, n);
+            if next[..next.len() - 1]
+                .iter()
+                .all(|x| x.abs() <= SEMI_ORTHOGONAL)
+            {
+                estimates = Some(next);
+            } else {
+                orthogonalise(&mut w, &basis, &m_basis, n);
+                reorthogonalised += 1;
+                mw = multiply(m, &w);
+                squared = dot(&w, &mw);
+            }
+        }
         positive_mass(squared, mass_scale, dot(&w, &w))?;
         let norm = squared.max(0.0).sqrt();
-        let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         // No new direction: an invariant subspace. Restart with a fresh vector (the block
         // decouples); where no fresh vector adds one either, the basis spans every
         // direction the operator reaches (K⁻¹M has the rank of M, fewer than n where some
         // equations carry no mass; the subspace's dimension where one is asked for), and
-        // its Ritz pairs are every eigenpair there is.
-        let exhausted = !basis.is_empty() && norm <= 1e-12 * scale;
+        // its Ritz pairs are every eigenpair there is. A small norm makes the estimates
+        // large, so the vector was orthogonalised in full before this test; of a fresh
+        // start, what the semi-orthogonal basis leaves is round-off of its own size.
+        let exhausted = !basis.is_empty()
+            && (norm <= 1e-12 * scale || fresh_norm.is_some_and(|f| norm <= FRESH_DIRECTION * f));
         if exhausted && attempts < 8 {
             w = fresh(seed);
             seed += 1;
@@ -159,23 +199,24 @@ pub fn lanczos(
             if !basis.is_empty() {
                 beta.push(if restarted { 0.0 } else { norm });
             }
+            orthogonality.push(estimates, forced, n);
             (restarted, attempts) = (false, 0);
             basis.extend(w.iter().map(|x| x / norm));
             m_basis.extend(mw.iter().map(|x| x / norm));
             let j = basis.len() / n;
-            w = op(&basis[(j - 1) * n..]);
-            let a = dot(&w, &m_basis[(j - 1) * n..]);
-            alpha.push(a);
-            // The three-term recurrence first, w −= α q_j + β q_{j−1}: what is left for
-            // the full reorthogonalisation is then round-off, removed in one pass.
-            let q = &basis[(j - 1) * n..];
-            w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+            w = op(m_basis[(j - 1) * n..].to_vec());
+            // The three-term recurrence, w −= β q_{j−1}, then α = wᵀ M q_j and w −= α q_j
+            // (Paige's order); a full reorthogonalisation then removes round-off alone.
             if let (Some(b), true) = (beta.last(), j > 1) {
                 let previous = &basis[(j - 2) * n..(j - 1) * n];
                 w.iter_mut()
                     .zip(previous)
                     .for_each(|(wi, qi)| *wi -= b * qi);
             }
+            let a = dot(&w, &m_basis[(j - 1) * n..]);
+            alpha.push(a);
+            let q = &basis[(j - 1) * n..];
+            w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
         }
         let j = basis.len() / n;
         if exhausted || j >= next_check || j == n {
@@ -186,7 +227,7 @@ pub fn lanczos(
                 orthogonalise(&mut r, &basis, &m_basis, n);
                 dot(&r, &multiply(m, &r)).max(0.0).sqrt()
             };
-            if let Some(pairs) = ritz_pairs(
+            if let Some(mut pairs) = ritz_pairs(
                 (&alpha, &beta),
                 &basis,
                 n,
@@ -195,10 +236,73 @@ pub fn lanczos(
                 wanted,
                 exhausted,
             )? {
+                pairs.reorthogonalised = reorthogonalised;
                 return Ok(pairs);
             }
             next_check = (j + step(j)).min(n);
         }
+    }
+}
+
+/// The loss of orthogonality the basis may have before a new vector is orthogonalised
+/// against all of it: √ε (semi-orthogonality, under which the Ritz values are as accurate
+/// as with a fully orthogonal basis; H. D. Simon, "The Lanczos algorithm with partial
+/// reorthogonalization", Math. Comp. 42 (1984) 115-142).
+const SEMI_ORTHOGONAL: f64 = 1.5e-8;
+
+/// The part of a fresh start vector that a new direction keeps, at least, after it is
+/// orthogonalised against the basis: less is round-off of the basis's semi-orthogonality
+/// (a vector in the basis's span keeps about ε_orth² of itself).
+const FRESH_DIRECTION: f64 = 1e-8;
+
+/// Simon's recurrence for the estimates ω_k ≈ q_kᵀ M q_j of the basis's last vector q_j
+/// (`current`) and of the one before (`previous`), which the three-term recurrence carries
+/// from step to step without touching the basis.
+#[derive(Default)]
+struct Orthogonality {
+    previous: Vec<f64>,
+    current: Vec<f64>,
+    /// Whether the next vector is orthogonalised in full as the second of a pair.
+    second: bool,
+}
+
+impl Orthogonality {
+    /// The estimates of the next vector q_{j+1} = w / β_j (β_j = `norm`), from the
+    /// tridiagonal's α and β and the operator's norm (`scale`):
+    /// β_j ω_{j+1,k} = β_k ω_{j,k+1} + (α_k − α_j) ω_{j,k} + β_{k−1} ω_{j,k−1} − β_{j−1} ω_{j−1,k},
+    /// each with a round-off term 2ε‖A‖ of its own sign, and ω_{j+1,j} = √n ε ‖A‖ / β_j.
+    fn next(&self, (alpha, beta): (&[f64], &[f64]), norm: f64, scale: f64, n: usize) -> Vec<f64> {
+        let j = self.current.len();
+        let round_off = 2.0 * f64::EPSILON * scale;
+        let mut next = vec![0.0; j + 1];
+        for k in 0..j - 1 {
+            let mut t = beta[k] * self.current[k + 1] + (alpha[k] - alpha[j - 1]) * self.current[k];
+            if k > 0 {
+                t += beta[k - 1] * self.current[k - 1];
+            }
+            if j > 1 {
+                t -= beta[j - 2] * self.previous[k];
+            }
+            next[k] = (t + round_off.copysign(t)) / norm;
+        }
+        next[j - 1] = (n as f64).sqrt() * f64::EPSILON * scale / norm;
+        next[j] = 1.0;
+        next
+    }
+
+    /// A new vector joined the basis: with its `estimates`, or orthogonalised in full
+    /// (`None`), because `forced` or because the estimates crossed [`SEMI_ORTHOGONAL`]; in
+    /// the latter case the next vector is orthogonalised in full too (Simon's rule: the
+    /// loss returns at once otherwise).
+    fn push(&mut self, estimates: Option<Vec<f64>>, forced: bool, n: usize) {
+        let j = self.current.len();
+        self.second = estimates.is_none() && !forced;
+        let next = estimates.unwrap_or_else(|| {
+            let mut reset = vec![(n as f64).sqrt() * f64::EPSILON; j + 1];
+            reset[j] = 1.0;
+            reset
+        });
+        self.previous = std::mem::replace(&mut self.current, next);
     }
 }
 
@@ -262,22 +366,7 @@ fn ritz_pairs(
     exhausted: bool,
 ) -> Result<Option<Eigenpairs>, SolverError> {
     let j = basis.len() / n;
-    let t = Mat::from_fn(j, j, |r, c| {
-        if r == c {
-            alpha[r]
-        } else if r + 1 == c || c + 1 == r {
-            beta[r.min(c)]
-        } else {
-            0.0
-        }
-    });
-    let eig = t
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| SolverError::Singular {
-            what: "Lanczos tridiagonal eigenproblem".into(),
-            detail: format!("{e:?}"),
-        })?;
-    let (theta, s) = (eig.S().column_vector(), eig.U());
+    let (theta, s) = tridiagonal_eigen(alpha, beta)?;
     // Largest θ = 1/(λ − σ) first: the lowest λ.
     let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
     let lambda = |i: usize| shift + 1.0 / theta[i];
@@ -313,9 +402,42 @@ fn ritz_pairs(
                 .map(|c| vectors.col(c).iter().copied().collect())
                 .collect(),
             iterations: j,
+            reorthogonalised: 0,
         }));
     }
     Ok(None)
+}
+
+/// The eigenvalues (ascending) and eigenvectors of the symmetric tridiagonal matrix of
+/// diagonal `alpha` and off-diagonal `beta`, by faer's tridiagonal divide and conquer
+/// (the matrix is tridiagonal already: no reduction to it, no back-transformation).
+fn tridiagonal_eigen(alpha: &[f64], beta: &[f64]) -> Result<(Vec<f64>, Mat<f64>), SolverError> {
+    let j = alpha.len();
+    let mut values = vec![0.0; j];
+    let mut vectors = Mat::<f64>::zeros(j, j);
+    let params: Spec<SelfAdjointEvdParams, f64> = Default::default();
+    let mut scratch = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+        j,
+        ComputeEigenvectors::Yes,
+        Par::Seq,
+        params,
+    ));
+    let mut off_diagonal = beta[..j - 1].to_vec();
+    off_diagonal.push(0.0);
+    tridiagonal_self_adjoint_evd(
+        DiagRef::from_slice(alpha),
+        DiagRef::from_slice(&off_diagonal),
+        DiagMut::from_slice_mut(&mut values),
+        Some(vectors.as_mut()),
+        Par::Seq,
+        MemStack::new(&mut scratch),
+        params,
+    )
+    .map_err(|e| SolverError::Singular {
+        what: "Lanczos tridiagonal eigenproblem".into(),
+        detail: format!("{e:?}"),
+    })?;
+    Ok((values, vectors))
 }
 
 #[cfg(test)]
@@ -331,6 +453,53 @@ mod tests {
             .map(|(i, &v)| Triplet::new(i, i, v))
             .collect();
         SparseMatrix::try_new_from_triplets(n, n, &triplets).unwrap()
+    }
+
+    /// A fixed-fixed chain of 600 unit masses and unit springs has ω²_i = 2 (1 − cos(iπ/601)):
+    /// its lowest 80 from a partially reorthogonalised run are those, M-orthonormal to
+    /// semi-orthogonality, without a ghost copy, and most steps skip the full pass.
+    #[test]
+    fn partial_reorthogonalisation_keeps_the_chain_modes_exact_and_orthonormal() {
+        let n = 600;
+        // K and M of one pattern (as assembled), M's off-diagonal entries zero.
+        let chain = |diagonal: f64, coupling: f64| {
+            let mut triplets = Vec::new();
+            for i in 0..n {
+                triplets.push(Triplet::new(i, i, diagonal));
+                if i + 1 < n {
+                    triplets.push(Triplet::new(i, i + 1, coupling));
+                    triplets.push(Triplet::new(i + 1, i, coupling));
+                }
+            }
+            SparseMatrix::try_new_from_triplets(n, n, &triplets).unwrap()
+        };
+        let (k, m) = (chain(2.0, -1.0), chain(1.0, 0.0));
+        let count = 80;
+        let pairs = lowest_modes(&k, &m, count, -1e-2).unwrap();
+        assert_eq!(pairs.values.len(), count);
+        for (i, value) in pairs.values.iter().enumerate() {
+            let exact =
+                2.0 * (1.0 - ((i + 1) as f64 * std::f64::consts::PI / (n + 1) as f64).cos());
+            assert!(
+                (value / exact - 1.0).abs() < 1e-9,
+                "ω²_{} = {value} against {exact}",
+                i + 1
+            );
+        }
+        let mut worst = 0.0_f64;
+        for (i, a) in pairs.vectors.iter().enumerate() {
+            for (j, b) in pairs.vectors.iter().enumerate().take(i + 1) {
+                let d = dot(a, b) - if i == j { 1.0 } else { 0.0 };
+                worst = worst.max(d.abs());
+            }
+        }
+        assert!(worst < 1e-7, "φᵀMφ − I reaches {worst:.2e}");
+        assert!(
+            2 * pairs.reorthogonalised < pairs.iterations,
+            "{} of {} steps reorthogonalised in full",
+            pairs.reorthogonalised,
+            pairs.iterations
+        );
     }
 
     /// Issue 14 (found while reading the solver fuzz's Lanczos failures, `tests/solver_fuzz.rs`):
