@@ -7,14 +7,26 @@
 //! After every round: no panic; every number of the published snapshot is finite; and the
 //! snapshot is of one bridge: its displacement, axial forces and running hanger DAFs have
 //! that bridge's sizes, and the bridge generation never goes back, so a result of an older
-//! bridge is never shown as the current one. `WORKER_FUZZ_SEQUENCES` sets how many
-//! sequences run (default 6, for CI's debug test step).
+//! bridge is never shown as the current one.
+//!
+//! The code check's envelope (its own thread, started and cancelled by the tab, not
+//! through a `Command`) is started with inputs at and beyond their limits, cancelled and
+//! restarted between the commands: its result and its error are shown only on the bridge
+//! they were run on (the envelope's frequencies are that bridge's), every number of a
+//! result is finite, a started run ends once cancelled (no hang), and no read the UI does
+//! (the snapshot, the code check's poll, its start) waits on the worker or the envelope.
+//!
+//! `WORKER_FUZZ_SEQUENCES` sets how many sequences run and `WORKER_FUZZ_LENGTH` how many
+//! commands each (default 6 × 30, for CI's debug test step).
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
+use tiedarch::analyses::envelope::Envelope;
+use tiedarch::analyses::sweep::CaseStatus;
+use tiedarch::app::code_check::{CodeCheck, EnvelopeInputs, TrainSet};
 use tiedarch::app::load_choice::{LoadChoice, UserTrain};
 use tiedarch::app::solver::{Budget, Command, RunSettings, RunStatus, Snapshot, SolverHandle};
 use tiedarch::loads::moving_strip::MassModel;
-use tiedarch::scenario::Scenario;
+use tiedarch::scenario::{Method, Scenario};
 use tiedarch::solvers::transient::Integration;
 
 #[path = "support/rng.rs"]
@@ -69,6 +81,66 @@ fn user_trains() -> Vec<LoadChoice> {
         .into_iter()
         .filter_map(|text| UserTrain { text, error: None }.parse())
         .collect()
+}
+
+/// Envelope speeds and line speeds (km/h) at and beyond the tab's limits.
+const KMH: &[f64] = &[
+    300.0,
+    150.0,
+    2000.0,
+    2000.5,
+    1.0,
+    0.0,
+    -10.0,
+    1e300,
+    f64::NAN,
+    f64::INFINITY,
+];
+
+/// What the fuzz does to the code check.
+#[derive(Debug)]
+enum CodeCheckAction {
+    /// Start (in place of a running one) with these inputs.
+    Start(EnvelopeInputs),
+    Cancel,
+}
+
+/// Random envelope inputs: mostly one speed of one train (two passages with LM71's static
+/// one), else at and beyond the limits (refused before anything runs, or a long run that
+/// is cancelled).
+fn envelope_inputs(r: &mut Rng) -> EnvelopeInputs {
+    let method = if r.chance(0.8) {
+        Method::Modal
+    } else {
+        Method::Direct
+    };
+    if r.chance(0.6) {
+        let kmh = r.pick(&[300.0, 150.0, 2000.0, 1.0]);
+        return EnvelopeInputs {
+            trains: TrainSet::Lm71,
+            from_kmh: kmh,
+            to_kmh: kmh,
+            step_kmh: 10.0,
+            line_kmh: r.pick(&[350.0, 1.0, 2000.0]),
+            method,
+        };
+    }
+    EnvelopeInputs {
+        trains: r.pick(&[TrainSet::Lm71, TrainSet::HslmA]),
+        from_kmh: r.pick(KMH),
+        to_kmh: r.pick(KMH),
+        step_kmh: r.pick(&[10.0, 1.0, 0.5, 0.0, 1e300, f64::NAN]),
+        line_kmh: r.pick(KMH),
+        method,
+    }
+}
+
+fn code_check_action(r: &mut Rng) -> CodeCheckAction {
+    if r.chance(0.6) {
+        CodeCheckAction::Start(envelope_inputs(r))
+    } else {
+        CodeCheckAction::Cancel
+    }
 }
 
 /// A random command (never `Shutdown`, sent at the end).
@@ -213,6 +285,77 @@ fn check(s: &Snapshot, generation: &mut u64, context: &str) {
     }
 }
 
+/// The code check's property (module documentation) on the snapshot `s`.
+fn check_code_check(check: &CodeCheck, s: &Snapshot, context: &str) {
+    if let Some(e) = check.envelope(s) {
+        let facts = s.facts.as_ref().expect("an envelope without modes");
+        assert_eq!(
+            e.vertical_hz,
+            facts.vertical_frequencies_hz(),
+            "{context}: an envelope of another bridge shown as the current one"
+        );
+        check_envelope(e, context);
+    }
+    if let Some(e) = check.error(s) {
+        assert!(!e.is_empty(), "{context}: an empty code check error");
+    }
+}
+
+/// Every number of an envelope is finite, but a diverged passage's.
+fn check_envelope(e: &Envelope, context: &str) {
+    let scalars = [e.band_hz, e.resolved_hz, e.line_kmh];
+    let members = e.members.iter().flat_map(|m| {
+        [
+            m.determinant_length_m,
+            m.phi2,
+            m.phi3,
+            m.lm71_static,
+            m.real_train.careful,
+            m.real_train.standard,
+        ]
+    });
+    let marks = e
+        .resonances
+        .iter()
+        .flat_map(|(_, m)| m)
+        .chain(&e.cancellations)
+        .map(|m| m.kmh);
+    let checks = e.checks.iter().flat_map(|c| [c.ratio, c.kmh]);
+    let points = e
+        .points
+        .iter()
+        .chain(&e.envelope)
+        .filter(|p| p.status == CaseStatus::Ok)
+        .flat_map(|p| {
+            [p.kmh, p.acceleration_mps2, p.dynamic.girder_m2_nm]
+                .into_iter()
+                .chain(p.main_dafs().into_iter().flatten())
+        });
+    let numbers = scalars
+        .into_iter()
+        .chain(e.vertical_hz.iter().copied())
+        .chain(members)
+        .chain(marks)
+        .chain(checks)
+        .chain(points);
+    for x in numbers {
+        assert!(
+            x.is_finite(),
+            "{context}: a non-finite number in the envelope ({x})"
+        );
+    }
+}
+
+/// Runs `f`, asserting it took under a second: the UI's side of the worker and of the
+/// envelope never waits for their work (a bridge build or an envelope takes far longer).
+fn at_once<T>(what: &str, f: impl FnOnce() -> T) -> T {
+    let started = Instant::now();
+    let out = f();
+    let took = started.elapsed();
+    assert!(took < Duration::from_secs(1), "{what} took {took:?}");
+    out
+}
+
 /// Rounds bounded by their step counts (`steps` of the passage, `curve_steps` of the
 /// curves), not by the clock.
 fn budget(steps: usize, curve_steps: usize) -> Budget {
@@ -239,8 +382,29 @@ fn beam(settings: RunSettings) -> SolverHandle {
     h
 }
 
-/// One sequence of `length` commands from `seed`, each followed by one to three rounds.
-fn sequence(seed: u64, length: usize) {
+/// What the code check did in a sequence.
+#[derive(Debug, Default)]
+struct Tally {
+    started: usize,
+    refused: usize,
+    /// Runs that ended (finished, failed or cancelled) and those whose envelope was shown.
+    ended: usize,
+    envelopes: usize,
+}
+
+impl Tally {
+    /// Counts a run that ended in the last poll (`was_running`).
+    fn ended_now(&mut self, was_running: bool, check: &CodeCheck, s: &Snapshot) {
+        if was_running && !check.running() {
+            self.ended += 1;
+            self.envelopes += usize::from(check.envelope(s).is_some());
+        }
+    }
+}
+
+/// One sequence of `length` commands from `seed`, each followed by one to three rounds,
+/// with code check runs started and cancelled between them.
+fn sequence(seed: u64, length: usize, tally: &mut Tally) {
     let mut r = Rng(seed);
     let trains = user_trains();
     let scenario = Scenario::load(
@@ -260,18 +424,61 @@ fn sequence(seed: u64, length: usize) {
         budget(20, 20),
     );
     let mut generation = 0;
+    let mut code_check = CodeCheck::default();
     for i in 0..length {
+        if r.chance(0.25) {
+            let action = code_check_action(&mut r);
+            let context = format!("seed {seed}, before command {i}, {action:?}");
+            let snap = h.latest();
+            match action {
+                CodeCheckAction::Start(inputs) => {
+                    code_check.inputs = inputs;
+                    at_once("starting the envelope", || code_check.start(&snap, || {}));
+                    if code_check.running() {
+                        tally.started += 1;
+                    } else {
+                        tally.refused += 1;
+                    }
+                }
+                CodeCheckAction::Cancel => code_check.cancel(),
+            }
+            check_code_check(&code_check, &snap, &context);
+        }
         let c = command(&mut r, &trains);
         let context = format!("seed {seed}, command {i} {c:?}");
         h.send(c);
         for _ in 0..1 + r.next() % 3 {
             h.pump();
-            check(&h.latest(), &mut generation, &context);
+            let snap = at_once("reading the snapshot", || h.latest());
+            check(&snap, &mut generation, &context);
+            let was_running = code_check.running();
+            at_once("polling the envelope", || code_check.poll());
+            tally.ended_now(was_running, &code_check, &snap);
+            check_code_check(&code_check, &snap, &context);
         }
         if let RunStatus::Rejected(why) = &h.latest().status {
             assert!(!why.is_empty(), "{context}: rejected without a reason");
         }
     }
+    // The last run ends: cancelled (its passages poll the flag between steps), or left
+    // to finish where it is short.
+    let long = code_check.inputs.trains == TrainSet::HslmA
+        || code_check.inputs.from_kmh != code_check.inputs.to_kmh;
+    if long || r.chance(0.5) {
+        code_check.cancel();
+    }
+    let started = Instant::now();
+    while code_check.running() && started.elapsed() < Duration::from_secs(600) {
+        std::thread::sleep(Duration::from_millis(10));
+        code_check.poll();
+        tally.ended_now(true, &code_check, &h.latest());
+    }
+    assert!(
+        !code_check.running(),
+        "seed {seed}: the envelope still runs after {:?}",
+        started.elapsed()
+    );
+    check_code_check(&code_check, &h.latest(), &format!("seed {seed}, end"));
     h.send(Command::Shutdown);
     h.pump();
     check(
@@ -287,13 +494,19 @@ fn sequence(seed: u64, length: usize) {
 
 #[test]
 fn random_commands_never_panic_publish_nan_or_show_an_older_bridge() {
-    let sequences = std::env::var("WORKER_FUZZ_SEQUENCES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(6);
+    let var = |name: &str, default: u64| {
+        std::env::var(name)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(default)
+    };
+    let length = var("WORKER_FUZZ_LENGTH", 30) as usize;
+    let sequences = var("WORKER_FUZZ_SEQUENCES", 6);
+    let mut tally = Tally::default();
     for seed in 0..sequences {
-        sequence(seed, 30);
+        sequence(seed, length, &mut tally);
     }
+    eprintln!("{sequences} sequences of {length} commands; code check: {tally:?}");
 }
 
 /// Found while writing this fuzz (reading `Worker::restart`): where the new bridge could
@@ -346,4 +559,65 @@ fn issue14_a_speed_of_infinity_was_published_in_the_snapshot() {
             s.status
         );
     }
+}
+
+/// The native app's side (issue 14): while the solver thread builds a bridge and an
+/// envelope runs on its own thread, every read the UI does in a frame (the snapshot, the
+/// code check's poll) and every command it sends returns at once.
+#[test]
+fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
+    let scenario = Scenario::load("paper-300", &[]).expect("paper-300");
+    let mut h = SolverHandle::spawn(
+        scenario,
+        RunSettings::default(),
+        false,
+        false,
+        Box::new(|| {}),
+    )
+    .expect("the solver thread");
+    let mut code_check = CodeCheck::default();
+    code_check.inputs = EnvelopeInputs {
+        trains: TrainSet::Lm71,
+        from_kmh: 300.0,
+        to_kmh: 300.0,
+        ..EnvelopeInputs::default()
+    };
+    let started = Instant::now();
+    let mut slowest = Duration::ZERO;
+    let mut frame = |h: &mut SolverHandle, code_check: &mut CodeCheck| {
+        let t = Instant::now();
+        let snap = h.latest();
+        code_check.poll();
+        slowest = slowest.max(t.elapsed());
+        std::thread::sleep(Duration::from_millis(2));
+        snap
+    };
+    // The first bridge is built, an envelope started on it, then the bridge rebuilt
+    // (hangers) while the envelope runs, and the passage played on the new one.
+    while frame(&mut h, &mut code_check).facts.is_none() {
+        assert!(started.elapsed() < Duration::from_secs(600), "no bridge");
+    }
+    let built = started.elapsed();
+    let snap = h.latest();
+    at_once("starting the envelope", || code_check.start(&snap, || {}));
+    assert!(code_check.running(), "{:?}", code_check.error(&snap));
+    for c in [
+        Command::SetParameter {
+            key: "bridge.hangers".into(),
+            value: "12".into(),
+        },
+        Command::Play,
+    ] {
+        at_once("sending a command", || h.send(c));
+    }
+    while code_check.running() || h.latest().bridge_generation == snap.bridge_generation {
+        let s = frame(&mut h, &mut code_check);
+        check_code_check(&code_check, &s, "the threads");
+        assert!(started.elapsed() < Duration::from_secs(900), "no end");
+    }
+    assert!(
+        slowest < Duration::from_millis(200) && slowest < built,
+        "a frame's reads took {slowest:?} (the bridge took {built:?})"
+    );
+    assert!(code_check.envelope(&h.latest()).is_none());
 }

@@ -144,7 +144,8 @@ pub struct CodeCheck {
     job: Option<Job>,
     /// The last finished envelope, and the bridge it was run on.
     result: Option<(u64, Arc<Envelope>, f64)>,
-    error: Option<String>,
+    /// The last refusal or failure, and the bridge it was of.
+    error: Option<(u64, String)>,
 }
 
 impl CodeCheck {
@@ -158,6 +159,14 @@ impl CodeCheck {
         self.current(snap).map(|(e, _)| e.as_ref())
     }
 
+    /// Why the last run was refused or failed, where that was on the snapshot's bridge.
+    pub fn error(&self, snap: &Snapshot) -> Option<&str> {
+        self.error
+            .as_ref()
+            .filter(|(generation, _)| *generation == snap.bridge_generation)
+            .map(|(_, e)| e.as_str())
+    }
+
     /// The finished envelope for the snapshot's bridge and its wall time, s.
     fn current(&self, snap: &Snapshot) -> Option<(&Arc<Envelope>, f64)> {
         self.result
@@ -166,17 +175,19 @@ impl CodeCheck {
             .map(|(_, e, wall)| (e, *wall))
     }
 
-    /// Starts the envelope on the snapshot's bridge in the background; `wake` repaints.
+    /// Starts the envelope on the snapshot's bridge in the background, in place of a
+    /// running one (cancelled); `wake` repaints.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn start(&mut self, snap: &Snapshot, wake: impl Fn() + Send + Sync + 'static) {
+        let generation = snap.bridge_generation;
         let (Some(bridge), Some(facts)) = (snap.bridge.clone(), snap.facts.clone()) else {
-            self.error = Some("the bridge is still being built".into());
+            self.error = Some((generation, "the bridge is still being built".into()));
             return;
         };
         let speeds = match self.inputs.speeds_mps() {
             Ok(v) => v,
             Err(e) => {
-                self.error = Some(e);
+                self.error = Some((generation, e));
                 return;
             }
         };
@@ -187,7 +198,7 @@ impl CodeCheck {
         {
             Ok(t) => t,
             Err(e) => {
-                self.error = Some(e);
+                self.error = Some((generation, e));
                 return;
             }
         };
@@ -199,7 +210,7 @@ impl CodeCheck {
             method: self.inputs.method,
         };
         if let Err(e) = envelope::check_spec(&spec) {
-            self.error = Some(e.to_string());
+            self.error = Some((generation, e.to_string()));
             return;
         }
         let job = Job {
@@ -208,22 +219,24 @@ impl CodeCheck {
             cancel: Arc::new(AtomicBool::new(false)),
             outcome: Arc::new(Mutex::new(None)),
             started: Instant::now(),
-            generation: snap.bridge_generation,
+            generation,
         };
         let (done, cancel, outcome) = (
             Arc::clone(&job.done),
             Arc::clone(&job.cancel),
             Arc::clone(&job.outcome),
         );
-        let variant = crate::analyses::sweep::Variant {
-            sets: Vec::new(),
-            bridge,
-            facts: (*facts).clone(),
-        };
+        self.cancel();
         let wake = Arc::new(wake);
         let spawned = std::thread::Builder::new()
             .name("tiedarch-envelope".into())
             .spawn(move || {
+                // The modes are copied here, not in the frame that started it.
+                let variant = crate::analyses::sweep::Variant {
+                    sets: Vec::new(),
+                    bridge,
+                    facts: (*facts).clone(),
+                };
                 let tick = || {
                     done.fetch_add(1, Ordering::Relaxed);
                     wake();
@@ -245,12 +258,18 @@ impl CodeCheck {
                 self.error = None;
                 self.job = Some(job);
             }
-            Err(e) => self.error = Some(format!("could not start the envelope thread: {e}")),
+            Err(e) => {
+                self.error = Some((
+                    generation,
+                    format!("could not start the envelope thread: {e}"),
+                ));
+            }
         }
     }
 
-    /// Takes a finished job's outcome, tagged with the bridge it was started on.
-    fn poll(&mut self) {
+    /// Takes a finished job's outcome, tagged with the bridge it was started on (the tab
+    /// calls it every frame; it never waits for the job).
+    pub fn poll(&mut self) {
         let Some(job) = &self.job else {
             return;
         };
@@ -262,7 +281,7 @@ impl CodeCheck {
             let wall = job.started.elapsed().as_secs_f64();
             match outcome {
                 Ok(e) => self.result = Some((job.generation, Arc::new(e), wall)),
-                Err(e) => self.error = Some(e),
+                Err(e) => self.error = Some((job.generation, e)),
             }
             self.job = None;
         }
@@ -280,7 +299,7 @@ impl CodeCheck {
 pub fn code_check_ui(ui: &mut egui::Ui, check: &mut CodeCheck, snap: &Snapshot, timings: bool) {
     check.poll();
     inputs_ui(ui, check, snap);
-    if let Some(e) = &check.error {
+    if let Some(e) = check.error(snap) {
         ui.colored_label(ERROR_TEXT, e);
     }
     let Some((envelope, wall)) = check.current(snap) else {
@@ -619,5 +638,58 @@ mod tests {
         let mut first = Snapshot::empty();
         first.bridge_generation = 1;
         assert!(check.envelope(&first).is_some());
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope that failed or
+    /// was cancelled on a bridge since rebuilt showed its error under the new bridge.
+    #[test]
+    fn issue14_an_envelope_error_of_an_older_bridge_was_shown_as_the_current_ones() {
+        let mut check = CodeCheck {
+            job: Some(Job {
+                done: Arc::new(AtomicUsize::new(0)),
+                total: 1,
+                cancel: Arc::new(AtomicBool::new(true)),
+                outcome: Arc::new(Mutex::new(Some(Err("cancelled".into())))),
+                started: Instant::now(),
+                generation: 1,
+            }),
+            ..CodeCheck::default()
+        };
+        check.poll();
+        let mut first = Snapshot::empty();
+        first.bridge_generation = 1;
+        assert_eq!(check.error(&first), Some("cancelled"));
+        let mut rebuilt = Snapshot::empty();
+        rebuilt.bridge_generation = 2;
+        assert_eq!(check.error(&rebuilt), None);
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope started while
+    /// one ran replaced it without cancelling it, and its thread ran on to the end.
+    #[test]
+    fn issue14_a_restarted_envelope_left_the_older_one_running() {
+        let variant = Variant::new("beam", &[]).unwrap();
+        let mut snap = Snapshot::empty();
+        snap.bridge = Some(Arc::clone(&variant.bridge));
+        snap.facts = Some(Arc::new(variant.facts));
+        let mut check = CodeCheck {
+            inputs: EnvelopeInputs {
+                trains: TrainSet::Lm71,
+                from_kmh: 200.0,
+                to_kmh: 200.0,
+                ..EnvelopeInputs::default()
+            },
+            ..CodeCheck::default()
+        };
+        check.start(&snap, || ());
+        let first = Arc::clone(&check.job.as_ref().expect("started").cancel);
+        check.start(&snap, || ());
+        assert!(first.load(Ordering::Relaxed), "the first run goes on");
+        let started = Instant::now();
+        while check.running() && started.elapsed().as_secs() < 600 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            check.poll();
+        }
+        assert!(check.envelope(&snap).is_some(), "{:?}", check.error(&snap));
     }
 }

@@ -1385,11 +1385,14 @@ impl Worker {
         }
         let s = &mut self.snapshot;
         s.serial += 1;
-        let published = Arc::new(s.clone());
+        let mut published = Arc::new(s.clone());
+        // Only the pointers are swapped under the lock the UI's `latest` takes: the older
+        // snapshot is dropped (freed, where the UI holds no copy) after it is released.
         match self.shared.lock() {
-            Ok(mut slot) => *slot = published,
-            Err(poisoned) => *poisoned.into_inner() = published,
+            Ok(mut slot) => std::mem::swap(&mut *slot, &mut published),
+            Err(poisoned) => std::mem::swap(&mut *poisoned.into_inner(), &mut published),
         }
+        drop(published);
         (self.wake)();
     }
 }
