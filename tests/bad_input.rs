@@ -184,6 +184,23 @@ fn issue14_an_error_echoed_1e300_as_301_digits() {
     );
 }
 
+/// Found by the app's random-click run (tests/ui.rs): a number typed out of range was named
+/// as Rust prints the number it parsed to, `-infinity` as `-inf` and `nan` as `NaN` (in
+/// the app, a non-finite number on the screen); it is now named as it was typed.
+#[test]
+fn issue14_a_value_typed_out_of_range_was_named_as_rust_prints_it() {
+    for (typed, fragment) in [
+        ("-infinity", "`bridge.span`: -infinity (allowed"),
+        ("nan", "`bridge.span`: nan (allowed"),
+        ("1E300", "`bridge.span`: 1E300 (allowed"),
+    ] {
+        rejects(
+            &["modal", "--set", &format!("bridge.span={typed}")],
+            &[fragment],
+        );
+    }
+}
+
 /// A command line's words.
 fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()

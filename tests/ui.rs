@@ -3,10 +3,10 @@
 //! interaction tests that click widgets and check the solver got the command.
 //! Run with `cargo test --features ui-tests`; re-record with `UPDATE_SNAPSHOTS=1`.
 
-use eframe::egui::accesskit::Role;
+use eframe::egui::{self, Key, Modifiers, PointerButton, Pos2, accesskit::Role};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
-use std::time::Duration;
+use egui_kittest::kittest::{NodeT, Queryable, by};
+use std::time::{Duration, Instant};
 use tiedarch::analyses::passage;
 use tiedarch::analyses::sweep::{self, Case, CaseStatus, Speed, Variant};
 use tiedarch::app::code_check::EnvelopeInputs;
@@ -20,6 +20,10 @@ use tiedarch::scenario::Scenario;
 use tiedarch::solvers::transient::{Integration, TransientSettings};
 
 const WAIT: Duration = Duration::from_secs(120);
+
+#[path = "support/rng.rs"]
+mod rng;
+use rng::Rng;
 
 /// The app on paper-300, paused, without the background DAF curves (their progress
 /// would change the pictures).
@@ -477,4 +481,287 @@ fn the_code_check_runs_an_envelope_and_names_what_governs() {
     );
     h.get_by_label_contains(&format!("Governs: {}", governing.what));
     h.snapshot("code_check");
+}
+
+/// The roles of the widgets the random run clicks, drags or types into.
+const INTERACTIVE: &[Role] = &[
+    Role::Button,
+    Role::CheckBox,
+    Role::ComboBox,
+    Role::RadioButton,
+    Role::Tab,
+    Role::Link,
+    Role::Slider,
+    Role::SpinButton,
+    Role::TextInput,
+    Role::MultilineTextInput,
+];
+
+/// Numbers a slider or drag value is set to: inside, at and beyond any limit.
+const VALUES: &[f64] = &[
+    0.0,
+    -1.0,
+    0.5,
+    1e-300,
+    1e300,
+    -1e300,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+];
+
+/// Text typed into a text field: numbers at and beyond the keys' limits, not numbers, and
+/// trains. Never the words `NaN` or `inf` as Rust prints them, so that one of those on
+/// the screen is a number the app computed, not one typed.
+const TEXTS: &[&str] = &[
+    "nan",
+    "-infinity",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "0",
+    "-0",
+    "",
+    "12",
+    "99999999999999999999999",
+    "0x10",
+    "ϑ 😀 \u{202e}",
+    "[[axle]]\nposition = 0.0\nload = 1e300\n",
+    "[[axle]]\nposition = nan\nload = 1e5\n",
+    "[[axle]]\nposition = 1e300\nload = 1e5\n[[axle]]\nposition = 0\nload = -1\n",
+    "name = 3\n[[axle]]\n",
+];
+
+const KEYS: &[Key] = &[
+    Key::Space,
+    Key::Enter,
+    Key::Escape,
+    Key::Tab,
+    Key::Backspace,
+    Key::Delete,
+    Key::ArrowLeft,
+    Key::ArrowRight,
+    Key::ArrowUp,
+    Key::ArrowDown,
+    Key::Home,
+    Key::End,
+    Key::PageUp,
+    Key::PageDown,
+    Key::A,
+    Key::P,
+    Key::R,
+    Key::Plus,
+    Key::Minus,
+    Key::Num0,
+];
+
+/// A word of `text` that is a non-finite number as Rust prints it.
+fn non_finite_word(text: &str) -> Option<&str> {
+    text.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .find(|w| *w == "NaN" || *w == "inf")
+}
+
+/// Every label and value on the screen (a text field's value is what was typed: left out).
+fn screen_texts(h: &Harness<'static, TiedArchApp>) -> Vec<String> {
+    h.query_all(by().include_labels())
+        .flat_map(|n| {
+            let node = n.accesskit_node();
+            let typed = matches!(node.role(), Role::TextInput | Role::MultilineTextInput);
+            [node.label(), node.value().filter(|_| !typed)]
+        })
+        .flatten()
+        .collect()
+}
+
+/// One random interaction: a click, drag, value, text or key on a random widget, a drag
+/// or scroll over the 3D view or the plots, a key press, or a new window size. Returns
+/// what it did.
+fn interact(h: &mut Harness<'static, TiedArchApp>, r: &mut Rng) -> String {
+    let size = h.ctx.content_rect().size();
+    let anywhere = |r: &mut Rng| {
+        Pos2::new(
+            r.uniform(0.0, size.x as f64) as f32,
+            r.uniform(0.0, size.y as f64) as f32,
+        )
+    };
+    match r.next() % 10 {
+        0..=5 => {
+            let nodes: Vec<_> = h
+                .query_all(by().predicate(|n| {
+                    INTERACTIVE.contains(&n.role())
+                        && !n.is_disabled()
+                        && n.bounding_box().is_some()
+                }))
+                .collect();
+            let Some(n) = (!nodes.is_empty()).then(|| &nodes[r.next() as usize % nodes.len()])
+            else {
+                return "no widget".into();
+            };
+            let node = n.accesskit_node();
+            let what = format!("{:?} {:?}", node.role(), node.label().or(node.value()));
+            match node.role() {
+                Role::Slider | Role::SpinButton => match r.next() % 4 {
+                    0 => {
+                        let v = r.pick(VALUES);
+                        n.set_value_accesskit(v);
+                        format!("{what} set to {v:?}")
+                    }
+                    1 => {
+                        n.increment_accesskit();
+                        format!("{what} incremented")
+                    }
+                    2 => {
+                        let c = n.rect().center();
+                        let dx = r.uniform(-400.0, 400.0) as f32;
+                        h.drag_at(c);
+                        h.hover_at(c + egui::vec2(dx / 2.0, 0.0));
+                        h.hover_at(c + egui::vec2(dx, 0.0));
+                        h.drop_at(c + egui::vec2(dx, 0.0));
+                        format!("{what} dragged by {dx}")
+                    }
+                    _ => {
+                        n.click();
+                        format!("{what} clicked")
+                    }
+                },
+                Role::TextInput | Role::MultilineTextInput => {
+                    let text = r.pick(TEXTS);
+                    n.focus();
+                    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+                    n.type_text(text);
+                    if r.chance(0.5) {
+                        h.key_press(Key::Enter);
+                    }
+                    format!("{what} typed {text:?}")
+                }
+                _ => {
+                    if r.chance(0.8) {
+                        n.click();
+                    } else {
+                        n.click_secondary();
+                    }
+                    format!("{what} clicked")
+                }
+            }
+        }
+        6 | 7 => {
+            let (from, to) = (anywhere(r), anywhere(r));
+            let button = r.pick(&[
+                PointerButton::Primary,
+                PointerButton::Secondary,
+                PointerButton::Middle,
+            ]);
+            let press = |pressed, pos| egui::Event::PointerButton {
+                pos,
+                button,
+                pressed,
+                modifiers: Modifiers::NONE,
+            };
+            h.event(press(true, from));
+            for i in 1..=4 {
+                h.hover_at(from + (to - from) * (i as f32 / 4.0));
+            }
+            h.event(press(false, to));
+            h.event(egui::Event::MouseWheel {
+                unit: egui::MouseWheelUnit::Point,
+                delta: egui::vec2(0.0, r.uniform(-500.0, 500.0) as f32),
+                phase: egui::TouchPhase::Move,
+                source: egui::MouseWheelSource::Unknown,
+                modifiers: Modifiers::NONE,
+            });
+            h.remove_cursor();
+            format!("{button:?} drag {from:?} to {to:?}, scroll")
+        }
+        8 => {
+            let key = r.pick(KEYS);
+            h.key_press(key);
+            format!("key {key:?}")
+        }
+        _ => {
+            let size = r.pick(&[
+                (1280.0, 720.0),
+                (640.0, 400.0),
+                (200.0, 150.0),
+                (1920.0, 1080.0),
+            ]);
+            h.set_size(egui::vec2(size.0, size.1));
+            format!("window {size:?}")
+        }
+    }
+}
+
+/// Seeded random interactions with the whole app while the passage plays (issue 14),
+/// `UI_FUZZ_INTERACTIONS` of them (default 60; `UI_FUZZ_SEED`, `UI_FUZZ_LOG` prints
+/// each): no panic, in the UI or on the solver's
+/// and the envelope's threads; no non-finite number as text on the screen; and no frame
+/// waits on the solver (each takes under two seconds: a bridge is built in about as long,
+/// a code check in far longer).
+#[test]
+fn random_interactions_never_panic_show_nan_or_stall_a_frame() {
+    let count: usize = std::env::var("UI_FUZZ_INTERACTIONS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(60);
+    let seed: u64 = std::env::var("UI_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(14);
+    let log = std::env::var_os("UI_FUZZ_LOG").is_some();
+    let mut h = harness();
+    h.state_mut().solver.send(Command::Play);
+    let mut r = Rng(seed);
+    let mut slowest = Duration::ZERO;
+    let started = Instant::now();
+    for i in 0..count {
+        let what = interact(&mut h, &mut r);
+        for _ in 0..1 + r.next() % 3 {
+            let t = Instant::now();
+            h.step();
+            slowest = slowest.max(t.elapsed());
+        }
+        let context = format!("seed {seed}, interaction {i}: {what}");
+        if log {
+            eprintln!("{context}");
+        }
+        assert!(
+            slowest < Duration::from_secs(2),
+            "{context}: a frame took {slowest:?}"
+        );
+        for text in screen_texts(&h) {
+            assert!(
+                non_finite_word(&text).is_none(),
+                "{context}: {text:?} on the screen"
+            );
+        }
+    }
+    // The threads are alive: the solver takes a command, a cancelled envelope ends.
+    assert!(
+        h.state_mut().solver.send(Command::Pause),
+        "the solver thread died"
+    );
+    h.state().code_check.cancel();
+    let limit = Instant::now();
+    while h.state().code_check.running() && limit.elapsed() < Duration::from_secs(600) {
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+    assert!(
+        !h.state().code_check.running(),
+        "a cancelled envelope still runs"
+    );
+    eprintln!(
+        "{count} interactions in {:.1} s, the slowest frame {slowest:?}",
+        started.elapsed().as_secs_f64()
+    );
+}
+
+/// Found by the random-click run: a window shorter than the panels gave the 3D view a
+/// negative height, which egui refuses (a panic in a debug build).
+#[test]
+fn issue14_a_window_shorter_than_the_panels_gave_the_3d_view_a_negative_size() {
+    let mut h = harness();
+    h.set_size(egui::vec2(200.0, 150.0));
+    h.run_steps(3);
+    h.set_size(egui::vec2(1280.0, 720.0));
+    h.run_steps(2);
 }

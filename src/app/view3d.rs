@@ -70,8 +70,8 @@ pub fn view_ui(
     caption: &str,
     gpu: bool,
 ) -> egui::Response {
-    // The caption's line under the view.
-    let size = ui.available_size() - egui::vec2(0.0, 20.0);
+    // The caption's line under the view (none left in a window shorter than the panels).
+    let size = (ui.available_size() - egui::vec2(0.0, 20.0)).max(egui::Vec2::ZERO);
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
     if response.dragged_by(egui::PointerButton::Primary) {
         let d = response.drag_delta();

@@ -529,7 +529,8 @@ pub fn check(spec: &KeySpec, value: &toml::Value) -> Result<(), InputError> {
 }
 
 /// Parses a `--set` value for a key: numbers as numbers, words as strings, so that
-/// `--set bridge.span=abc` is reported as a bad number for `bridge.span`.
+/// `--set bridge.span=abc` is reported as a bad number for `bridge.span`. A number out of
+/// range is named as it was typed (`-infinity`, not Rust's `-inf`).
 pub fn parse_value(spec: &KeySpec, text: &str) -> Result<toml::Value, InputError> {
     let bad = || InputError::invalid(spec.key, format!("`{text}`"), allowed(spec));
     let value = match spec.kind {
@@ -539,7 +540,12 @@ pub fn parse_value(spec: &KeySpec, text: &str) -> Result<toml::Value, InputError
             toml::Value::String(text.trim().trim_matches('"').to_string())
         }
     };
-    check(spec, &value)?;
+    check(spec, &value).map_err(|e| match spec.kind {
+        KeyKind::Float { .. } | KeyKind::Int { .. } => {
+            InputError::invalid(spec.key, text.trim(), allowed(spec))
+        }
+        KeyKind::Choice(_) | KeyKind::Text => e,
+    })?;
     Ok(value)
 }
 
