@@ -201,6 +201,25 @@ fn issue14_a_value_typed_out_of_range_was_named_as_rust_prints_it() {
     }
 }
 
+/// Found reading the range parser for the `--set` count check (issue 14): a range of more
+/// than 10 000 values was refused as if its step or its ends were wrong ("STEP > 0 and
+/// A ≤ B"); it is now refused with its count and the limit.
+#[test]
+fn issue14_a_range_of_too_many_values_was_refused_as_malformed() {
+    rejects(
+        &words("sweep --models mfm --theta 0.001:10:1e-9"),
+        &[
+            "`--theta`",
+            "at most 10000 values",
+            "this one has 9.9990e9",
+        ],
+    );
+    rejects(
+        &words("envelope --trains hslm-a --kmh 1:400:1e-320"),
+        &["`--kmh`", "at most 10000 values", "this one has 1.7977e308"],
+    );
+}
+
 /// A command line's words.
 fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()

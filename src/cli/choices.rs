@@ -82,6 +82,9 @@ pub fn invalid_choice(e: &clap::Error) -> Option<InputError> {
     Some(invalid(flag, &value, &names))
 }
 
+/// The most values one `A:B:STEP` range gives.
+const MAX_RANGE_VALUES: usize = 10_000;
+
 /// `A:B:STEP` (inclusive of B within a tenth of a step) or a comma list.
 pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>, InputError> {
     let bad = || {
@@ -99,8 +102,20 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>, InputError> {
             .collect::<Result<_, _>>()
             .map_err(|_| bad())?;
         let (a, b, step) = (v[0], v[1], v[2]);
-        if !(step > 0.0 && a <= b && ((b - a) / step) < 10_000.0) {
+        if !(step > 0.0 && a <= b && (b - a).is_finite()) {
             return Err(bad());
+        }
+        // Counted as `grid` counts, before it is built (at most f64::MAX where a tiny
+        // step overflows).
+        let count = (((b - a) / step + 0.1).floor() + 1.0).min(f64::MAX);
+        if count > MAX_RANGE_VALUES as f64 {
+            return Err(InputError::invalid(
+                flag,
+                format!("`{text}`"),
+                format!(
+                    "a range of at most {MAX_RANGE_VALUES} values (this one has {count:.4e}); a longer step or a shorter range"
+                ),
+            ));
         }
         return Ok(sweep::grid(a, b, step));
     }
