@@ -561,20 +561,25 @@ fn issue14_a_speed_of_infinity_was_published_in_the_snapshot() {
     }
 }
 
-/// The native app's side (issue 14): while the solver thread builds a bridge and an
-/// envelope runs on its own thread, every read the UI does in a frame (the snapshot, the
-/// code check's poll) and every command it sends returns at once.
-#[test]
-fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
+/// The native app's solver thread on paper-300, paused, without curves.
+fn paper_300_thread() -> SolverHandle {
     let scenario = Scenario::load("paper-300", &[]).expect("paper-300");
-    let mut h = SolverHandle::spawn(
+    SolverHandle::spawn(
         scenario,
         RunSettings::default(),
         false,
         false,
         Box::new(|| {}),
     )
-    .expect("the solver thread");
+    .expect("the solver thread")
+}
+
+/// The native app's side (issue 14): while the solver thread builds a bridge and an
+/// envelope runs on its own thread, every read the UI does in a frame (the snapshot, the
+/// code check's poll) and every command it sends returns at once.
+#[test]
+fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
+    let mut h = paper_300_thread();
     let mut code_check = CodeCheck::default();
     code_check.inputs = EnvelopeInputs {
         trains: TrainSet::Lm71,

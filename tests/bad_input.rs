@@ -208,11 +208,7 @@ fn issue14_a_value_typed_out_of_range_was_named_as_rust_prints_it() {
 fn issue14_a_range_of_too_many_values_was_refused_as_malformed() {
     rejects(
         &words("sweep --models mfm --theta 0.001:10:1e-9"),
-        &[
-            "`--theta`",
-            "at most 10000 values",
-            "this one has 9.9990e9",
-        ],
+        &["`--theta`", "at most 10000 values", "this one has 9.9990e9"],
     );
     rejects(
         &words("envelope --trains hslm-a --kmh 1:400:1e-320"),

@@ -692,10 +692,10 @@ fn interact(h: &mut Harness<'static, TiedArchApp>, r: &mut Rng) -> String {
 
 /// Seeded random interactions with the whole app while the passage plays (issue 14),
 /// `UI_FUZZ_INTERACTIONS` of them (default 60; `UI_FUZZ_SEED`, `UI_FUZZ_LOG` prints
-/// each): no panic, in the UI or on the solver's
-/// and the envelope's threads; no non-finite number as text on the screen; and no frame
-/// waits on the solver (each takes under two seconds: a bridge is built in about as long,
-/// a code check in far longer).
+/// each): no panic, in the UI or on the solver's and the envelope's threads; no non-finite
+/// number as text on the screen; no frame waits on the solver (each takes under two
+/// seconds: a bridge is built in about as long, a code check in far longer); and closing
+/// the app takes under 3 s.
 #[test]
 fn random_interactions_never_panic_show_nan_or_stall_a_frame() {
     let count: usize = std::env::var("UI_FUZZ_INTERACTIONS")
@@ -752,6 +752,17 @@ fn random_interactions_never_panic_show_nan_or_stall_a_frame() {
     eprintln!(
         "{count} interactions in {:.1} s, the slowest frame {slowest:?}",
         started.elapsed().as_secs_f64()
+    );
+    // Closing the app does not wait for the solver's round. Found with
+    // UI_FUZZ_SEED=21 UI_FUZZ_INTERACTIONS=2000: closing waited 67 s for a round that
+    // was starting a nonlinear passage of HSLM-A4 at ϑ = 0.117 (it reads no command).
+    let app = h.into_state();
+    let closing = Instant::now();
+    drop(app.solver);
+    assert!(
+        closing.elapsed() < Duration::from_secs(3),
+        "closing took {:?}",
+        closing.elapsed()
     );
 }
 

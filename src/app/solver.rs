@@ -634,13 +634,25 @@ impl SolverHandle {
     }
 }
 
+/// How long closing the app waits for the solver thread to stop before leaving it to end
+/// with the process: a round that builds a passage (a nonlinear quasi-static reference of a
+/// long train) reads no command for a minute.
+#[cfg(not(target_arch = "wasm32"))]
+const SHUTDOWN_WAIT: Duration = Duration::from_secs(1);
+
 impl Drop for SolverHandle {
     fn drop(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
         if let Driver::Thread { commands, thread } = &mut self.driver {
             let _ = commands.send(Command::Shutdown);
             if let Some(t) = thread.take() {
-                let _ = t.join();
+                let asked = Instant::now();
+                while !t.is_finished() && asked.elapsed() < SHUTDOWN_WAIT {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                if t.is_finished() {
+                    let _ = t.join();
+                }
             }
         }
     }
