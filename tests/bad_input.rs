@@ -184,6 +184,38 @@ fn issue14_an_error_echoed_1e300_as_301_digits() {
     );
 }
 
+/// Found by the app's random-click run (tests/ui.rs): a number typed out of range was named
+/// as Rust prints the number it parsed to, `-infinity` as `-inf` and `nan` as `NaN` (in
+/// the app, a non-finite number on the screen); it is now named as it was typed.
+#[test]
+fn issue14_a_value_typed_out_of_range_was_named_as_rust_prints_it() {
+    for (typed, fragment) in [
+        ("-infinity", "`bridge.span`: -infinity (allowed"),
+        ("nan", "`bridge.span`: nan (allowed"),
+        ("1E300", "`bridge.span`: 1E300 (allowed"),
+    ] {
+        rejects(
+            &["modal", "--set", &format!("bridge.span={typed}")],
+            &[fragment],
+        );
+    }
+}
+
+/// Found reading the range parser for the `--set` count check (issue 14): a range of more
+/// than 10 000 values was refused as if its step or its ends were wrong ("STEP > 0 and
+/// A ≤ B"); it is now refused with its count and the limit.
+#[test]
+fn issue14_a_range_of_too_many_values_was_refused_as_malformed() {
+    rejects(
+        &words("sweep --models mfm --theta 0.001:10:1e-9"),
+        &["`--theta`", "at most 10000 values", "this one has 9.9990e9"],
+    );
+    rejects(
+        &words("envelope --trains hslm-a --kmh 1:400:1e-320"),
+        &["`--kmh`", "at most 10000 values", "this one has 1.7977e308"],
+    );
+}
+
 /// A command line's words.
 fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()
