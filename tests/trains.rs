@@ -387,6 +387,12 @@ fn envelope_command_rejects_bad_input_with_exit_code_2() {
             vec!["--trains", "hslm-a", "--line-speed=-3"],
             "--line-speed",
         ),
+        // Found by the random-click helper's review: a line speed of 1e300 km/h was
+        // accepted and printed with its 300 digits.
+        (
+            vec!["--trains", "hslm-a", "--kmh", "200", "--line-speed=1e300"],
+            "--line-speed",
+        ),
         (
             vec!["--trains", "no-such-file.toml", "--kmh", "200"],
             "--trains",
@@ -401,6 +407,7 @@ fn envelope_command_rejects_bad_input_with_exit_code_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(key), "{args:?}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.len() < 300, "a short line: {err}");
     }
 }
 

@@ -16,7 +16,7 @@ use super::dynamic_amplification::{self, Dafs};
 use super::passage;
 use super::sweep::{CaseStatus, Variant};
 use crate::bridge::responses::Sample;
-use crate::error::{Error, InputError, SolverError};
+use crate::error::{Error, InputError, SolverError, shown};
 use crate::loads::moving_strip::MassModel;
 use crate::loads::trains::Train;
 use crate::scenario::Method;
@@ -290,7 +290,17 @@ pub fn run_point(
     })
 }
 
-/// Checks the spec: at least one train and one speed, speeds positive.
+/// The fastest speed an envelope runs or takes as its line speed, km/h (a train at
+/// Mach 1.6; beyond it a number is a typing error, not a study).
+pub const MAX_SPEED_KMH: f64 = 2000.0;
+
+/// Whether `kmh` is a speed an envelope takes: 0 < v ≤ [`MAX_SPEED_KMH`].
+pub fn speed_allowed(kmh: f64) -> bool {
+    kmh.is_finite() && kmh > 0.0 && kmh <= MAX_SPEED_KMH
+}
+
+/// Checks the spec: at least one train and one speed, speeds and the line speed in
+/// 0 < v ≤ [`MAX_SPEED_KMH`].
 pub fn check_spec(spec: &EnvelopeSpec) -> Result<(), InputError> {
     if spec.trains.is_empty() {
         return Err(InputError::invalid(
@@ -299,16 +309,9 @@ pub fn check_spec(spec: &EnvelopeSpec) -> Result<(), InputError> {
             "hslm-a, lm71, or a TOML file of [[axle]] tables",
         ));
     }
-    if let Some(v) = spec
-        .speeds_mps
-        .iter()
-        .find(|v| !(v.is_finite() && **v > 0.0))
-    {
-        return Err(InputError::invalid(
-            "speeds_mps",
-            v * 3.6,
-            "speeds greater than 0 km/h",
-        ));
+    let allowed = format!("speeds greater than 0 and at most {MAX_SPEED_KMH} km/h");
+    if let Some(v) = spec.speeds_mps.iter().find(|v| !speed_allowed(**v * 3.6)) {
+        return Err(InputError::invalid("speeds_mps", shown(v * 3.6), allowed));
     }
     if spec.speeds_mps.is_empty() {
         return Err(InputError::invalid(
@@ -317,11 +320,11 @@ pub fn check_spec(spec: &EnvelopeSpec) -> Result<(), InputError> {
             "at least one speed",
         ));
     }
-    if !(spec.line_speed_mps.is_finite() && spec.line_speed_mps > 0.0) {
+    if !speed_allowed(spec.line_speed_mps * 3.6) {
         return Err(InputError::invalid(
             "line_speed_mps",
-            spec.line_speed_mps * 3.6,
-            "a speed greater than 0 km/h",
+            shown(spec.line_speed_mps * 3.6),
+            format!("a speed greater than 0 and at most {MAX_SPEED_KMH} km/h"),
         ));
     }
     Ok(())

@@ -101,11 +101,13 @@ impl Default for EnvelopeInputs {
 impl EnvelopeInputs {
     /// The speeds, m/s, or what is wrong with the range (field, value, what is allowed).
     pub fn speeds_mps(&self) -> Result<Vec<f64>, String> {
-        let ok = |v: f64| v.is_finite() && v > 0.0 && v <= 2000.0;
+        let ok = envelope::speed_allowed;
         if !ok(self.from_kmh) || !ok(self.to_kmh) || self.to_kmh < self.from_kmh {
             return Err(format!(
-                "speeds {} … {} km/h: allowed 0 < from ≤ to ≤ 2000 km/h",
-                self.from_kmh, self.to_kmh
+                "speeds {} … {} km/h: allowed 0 < from ≤ to ≤ {} km/h",
+                self.from_kmh,
+                self.to_kmh,
+                envelope::MAX_SPEED_KMH
             ));
         }
         if !(self.step_kmh.is_finite() && self.step_kmh >= 1.0) {
@@ -349,7 +351,7 @@ fn inputs_ui(ui: &mut egui::Ui, check: &mut CodeCheck, snap: &Snapshot) {
                 ("line speed", &mut i.line_kmh),
             ] {
                 let label = ui.label(name);
-                ui.add(egui::DragValue::new(value).range(1.0..=2000.0))
+                ui.add(egui::DragValue::new(value).range(1.0..=envelope::MAX_SPEED_KMH))
                     .labelled_by(label.id);
             }
             egui::ComboBox::from_label("method")

@@ -126,11 +126,14 @@ pub fn run(args: EnvelopeArgs, merged: Option<ShardSet>) -> Result<(), Error> {
 
 /// The speeds in km/h: `--kmh`, else 144 km/h to 1.2 × `--line-speed` every 5 km/h.
 fn speeds_kmh(kmh: Option<&str>, line_speed: Option<f64>) -> Result<Vec<f64>, InputError> {
-    if let Some(l) = line_speed.filter(|l| !(l.is_finite() && *l > 0.0)) {
+    if let Some(l) = line_speed.filter(|l| !envelope::speed_allowed(*l)) {
         return Err(InputError::invalid(
             "--line-speed",
-            l,
-            "a speed greater than 0 km/h",
+            tiedarch::error::shown(l),
+            format!(
+                "a speed greater than 0 and at most {} km/h",
+                envelope::MAX_SPEED_KMH
+            ),
         ));
     }
     let speeds = match (kmh, line_speed) {
@@ -154,14 +157,14 @@ fn speeds_kmh(kmh: Option<&str>, line_speed: Option<f64>) -> Result<Vec<f64>, In
             ));
         }
     };
-    if let Some(v) = speeds
-        .iter()
-        .find(|v| !(v.is_finite() && **v > 0.0 && **v <= 2000.0))
-    {
+    if let Some(v) = speeds.iter().find(|v| !envelope::speed_allowed(**v)) {
         return Err(InputError::invalid(
             "--kmh",
-            v,
-            "speeds greater than 0 and at most 2000 km/h",
+            tiedarch::error::shown(*v),
+            format!(
+                "speeds greater than 0 and at most {} km/h",
+                envelope::MAX_SPEED_KMH
+            ),
         ));
     }
     Ok(speeds)
