@@ -166,6 +166,14 @@ impl Timing {
         self.max = self.recent.iter().copied().fold(0.0, f32::max);
         self.mean = self.recent.iter().sum::<f32>() / self.recent.len() as f32;
     }
+
+    /// Their median (0 without values): a slow frame, such as the one that builds the
+    /// bridge, does not move it.
+    pub fn median(&self) -> f32 {
+        let mut sorted = self.recent.clone();
+        sorted.sort_by(f32::total_cmp);
+        sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
+    }
 }
 
 /// Frame-time statistics for the debug readout.
@@ -178,6 +186,10 @@ pub struct FrameStats {
     pub frame: Timing,
     /// Wall time between frames (egui's frame interval), ms.
     pub interval: Timing,
+    /// The in-frame solver's part of `ui` ([`solver::RoundTimes`]; zeros natively, where
+    /// the solver has its thread), ms: handling commands (building a bridge), stepping the
+    /// passage, stepping the DAF curves, publishing.
+    pub solver: [Timing; 4],
     /// Frames drawn.
     pub frames: u64,
 }
@@ -500,6 +512,15 @@ impl eframe::App for TiedArchApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
         self.solver.pump();
+        let round = self.solver.round_times();
+        for (t, ms) in self.stats.solver.iter_mut().zip([
+            round.commands,
+            round.passage,
+            round.curves,
+            round.publish,
+        ]) {
+            t.push(ms);
+        }
         let snap = self.solver.latest();
         self.refresh_geometry(&snap);
         let time = ui.input(|i| i.time);

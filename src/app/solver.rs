@@ -420,6 +420,19 @@ pub struct Budget {
     pub curve_steps: usize,
 }
 
+/// Where the in-frame driver's last round went, ms (the page's frame split).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RoundTimes {
+    /// Handling the commands (building a bridge and its reduced model, restarting).
+    pub commands: f32,
+    /// Stepping the passage (and its companions).
+    pub passage: f32,
+    /// Stepping the DAF curves' passages.
+    pub curves: f32,
+    /// Publishing the snapshot (the current state's forces and views).
+    pub publish: f32,
+}
+
 impl Budget {
     /// The native solver thread: 20 ms of stepping before it looks at the channel again;
     /// requested steps are done at once.
@@ -435,6 +448,11 @@ impl Budget {
         max_steps: 64,
         curve_steps: 1024,
     };
+}
+
+/// A duration in ms, for the frame statistics.
+fn ms(d: Duration) -> f32 {
+    d.as_secs_f32() * 1e3
 }
 
 /// Who runs the [`Worker`].
@@ -596,13 +614,24 @@ impl SolverHandle {
         match worker.round(commands, *budget) {
             None => *stopped = true,
             Some(changed) => {
+                let publishing = Instant::now();
                 if changed {
                     worker.publish(false);
                 }
+                worker.times.publish = ms(publishing.elapsed());
                 if worker.busy() {
                     (worker.wake)();
                 }
             }
+        }
+    }
+
+    /// Where the in-frame driver's last round went (zeros for the thread).
+    pub fn round_times(&self) -> RoundTimes {
+        match &self.driver {
+            Driver::InFrame { worker, .. } => worker.times,
+            #[cfg(not(target_arch = "wasm32"))]
+            Driver::Thread { .. } => RoundTimes::default(),
         }
     }
 
@@ -932,6 +961,8 @@ struct Worker {
     clock: Instant,
     /// Simulated time owed to the playback, s.
     sim_debt: f64,
+    /// Where the last round went.
+    times: RoundTimes,
 }
 
 impl Worker {
@@ -962,6 +993,7 @@ impl Worker {
             curve_points: Vec::new(),
             clock: Instant::now(),
             sim_debt: 0.0,
+            times: RoundTimes::default(),
         }
     }
 
@@ -1184,6 +1216,8 @@ impl Worker {
             self.clock = Instant::now();
             self.sim_debt = 0.0;
         }
+        let stepping = Instant::now();
+        self.times.commands = ms(stepping.duration_since(started));
         if self.pending_steps > 0 {
             let n = self.pending_steps.min(budget.max_steps);
             self.pending_steps -= n;
@@ -1206,6 +1240,9 @@ impl Worker {
             changed |= n > 0;
             self.sim_debt = self.sim_debt.min(10.0 * dt);
         }
+        let curving = Instant::now();
+        self.times.passage = ms(curving.duration_since(stepping));
+        self.times.curves = 0.0;
         if let Some(curves) = self.curves.as_mut() {
             let left = budget.time.saturating_sub(started.elapsed());
             let (ended, steps) = curves.poll(&mut self.curve_points, left, budget.curve_steps);
@@ -1217,6 +1254,7 @@ impl Worker {
                 self.snapshot.daf_curve = Arc::new(self.curve_points.clone());
                 changed = true;
             }
+            self.times.curves = ms(curving.elapsed());
         }
         Some(changed)
     }

@@ -3,9 +3,11 @@
 //! command line), download the run's history as CSV (the same writer as `tiedarch run
 //! --history`) and the view as PNG, and a small status in the DOM for scripts
 //! (`#tiedarch-status`: frames, status, steps/s, the DAF curves' passages done, time to
-//! the first frame, the Play button's position). URL switches: `?gl` forces WebGL2 (else
-//! WebGPU where the browser has it, with eframe's fallback to WebGL2), `?paused` starts
-//! without playing.
+//! the first frame, the Play button's position, the frame's split between the solver,
+//! the UI and painting). URL switches: `?gl` forces WebGL2 (else WebGPU where the browser
+//! has it, with eframe's fallback to WebGL2), `?paused` starts without playing,
+//! `?curves=off` computes no DAF curves, `?rate=R` starts at a playback rate of R
+//! simulated s per s (the e2e test plays at the slider's top, 10, to measure the solver).
 //!
 //! There are no threads on wasm: the solver runs inside the frames
 //! ([`super::solver::SolverHandle::pump`]).
@@ -40,6 +42,8 @@ struct WebState {
     message: Option<(bool, String)>,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     scenario_name: String,
+    /// The longest frame's command handling so far (building a bridge), ms.
+    longest_build: f32,
 }
 
 thread_local! {
@@ -50,14 +54,20 @@ fn document() -> Option<web_sys::Document> {
     web_sys::window()?.document()
 }
 
-fn query_has(flag: &str) -> bool {
+/// The URL's `flag` or `flag=value` switch: None without it, else its value ("" for a
+/// bare flag).
+fn query_value(flag: &str) -> Option<String> {
     let search = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .unwrap_or_default();
-    search
-        .trim_start_matches('?')
-        .split('&')
-        .any(|p| p == flag || p.starts_with(&format!("{flag}=")))
+    search.trim_start_matches('?').split('&').find_map(|p| {
+        let (name, value) = p.split_once('=').unwrap_or((p, ""));
+        (name == flag).then(|| value.to_owned())
+    })
+}
+
+fn query_has(flag: &str) -> bool {
+    query_value(flag).is_some()
 }
 
 fn now_ms() -> f64 {
@@ -90,6 +100,8 @@ pub fn start() {
             setup.instance_descriptor.backends = eframe::wgpu::Backends::GL;
         }
         let paused = query_has("paused");
+        let curves = query_value("curves").is_none_or(|v| v != "off");
+        let rate = query_value("rate").and_then(|r| r.parse::<f64>().ok());
         let started = eframe::WebRunner::new()
             .start(
                 canvas,
@@ -103,7 +115,12 @@ pub fn start() {
                     cc.egui_ctx.set_fonts(super::fonts::page_fonts());
                     let mut options = AppOptions::paper_300()?;
                     options.autoplay = !paused;
-                    let app = TiedArchApp::new(cc, options)?;
+                    options.curves = curves;
+                    let mut app = TiedArchApp::new(cc, options)?;
+                    if let Some(rate) = rate.filter(|r| r.is_finite() && *r > 0.0) {
+                        app.playback_rate = rate;
+                        app.solver.send(Command::SetPlaybackRate(rate));
+                    }
                     Ok(Box::new(app) as Box<dyn eframe::App>)
                 }),
             )
@@ -222,6 +239,9 @@ pub fn frame_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
     let ctx = ui.ctx().clone();
     STATE.with_borrow_mut(|state| {
         state.frames += 1;
+        if let Some(&ms) = app.stats.solver[0].recent.last() {
+            state.longest_build = state.longest_build.max(ms);
+        }
         if !state.listening {
             state.listening = true;
             listen_for_files(&ctx, &state.loaded);
@@ -318,13 +338,25 @@ pub fn frame_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
                     ui.colored_label(colour, text);
                 }
             });
-        publish_status(state, snap, rects);
+        publish_status(state, snap, &app.stats, rects);
     });
 }
 
 /// Writes the state for scripts onto `#tiedarch-status` (data attributes), with the
-/// rectangles of the Play, CSV and PNG buttons (CSS px from the canvas's corner).
-fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect>; 3]) {
+/// rectangles of the Play, CSV and PNG buttons (CSS px from the canvas's corner) and the
+/// frame's split, medians over the last 120 frames in ms (the bridge's build, one frame
+/// of seconds, shows in `data-build-max-ms`, the longest so far): `data-frame-interval-ms` (between
+/// frames), `-cpu-ms` (eframe's main-thread time: the app's `ui`, tessellation, painting),
+/// of it `-build-ms`, `-passage-ms`, `-curves-ms`, `-publish-ms` (the in-frame solver),
+/// `-ui-ms` (the rest of the app's `ui`: egui and the scene) and `-paint-ms` (eframe's
+/// tessellation and painting); the rest of the interval waits for the browser (the GPU
+/// process rasterises apart from the page's thread).
+fn publish_status(
+    state: &WebState,
+    snap: &Snapshot,
+    stats: &super::FrameStats,
+    buttons: [Option<egui::Rect>; 3],
+) {
     let Some(e) = document().and_then(|d| d.get_element_by_id(STATUS_ID)) else {
         return;
     };
@@ -343,6 +375,7 @@ fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect
         set("data-first-frame-ms", &format!("{:.0}", now_ms()));
     }
     set("data-frames", &state.frames.to_string());
+    set("data-now-ms", &format!("{:.1}", now_ms()));
     set("data-status", &status);
     set("data-backend", &state.backend);
     set("data-time", &format!("{:.4}", snap.time));
@@ -359,6 +392,22 @@ fn publish_status(state: &WebState, snap: &Snapshot, buttons: [Option<egui::Rect
         "data-message",
         state.message.as_ref().map_or("", |(_, m)| m.as_str()),
     );
+    let [build, passage, curves, publish] = stats.solver.each_ref().map(super::Timing::median);
+    let ui = stats.ui.median();
+    let cpu = stats.frame.median();
+    for (key, ms) in [
+        ("interval", stats.interval.median()),
+        ("cpu", cpu),
+        ("build", build),
+        ("passage", passage),
+        ("curves", curves),
+        ("publish", publish),
+        ("ui", (ui - build - passage - curves - publish).max(0.0)),
+        ("paint", (cpu - ui).max(0.0)),
+    ] {
+        set(&format!("data-frame-{key}-ms"), &format!("{ms:.2}"));
+    }
+    set("data-build-max-ms", &format!("{:.0}", state.longest_build));
     for (key, rect) in ["data-play", "data-csv", "data-png"]
         .into_iter()
         .zip(buttons)

@@ -4,8 +4,12 @@
 // screenshot, checks that the bridge and a plot were drawn, loads a bad and a good
 // scenario TOML through the file input, and fails on any console error. Before it
 // presses Play it measures the DAF curves the page computes from the bridge on: the
-// solver steps per second while they run and the time their first 30 passages take
-// (reported, not asserted beyond being finite: the machine decides them).
+// time their first 30 passages take and the curves' steps per second. Then, on a second
+// page without the curves (?curves=off), it plays the passage at the playback slider's top
+// rate (10) and at a rate no solver keeps up with (1000), and measures the passage's steps
+// per second (what the solver manages inside the frames). With each, the frame's split
+// (interval, solver, UI, painting; the page's data-frame-*-ms). The figures are reported,
+// not asserted beyond being finite: the machine decides them.
 //
 //   node web/e2e/e2e.mjs [--dist web/dist] [--out web/e2e/out] [--query gl]
 //
@@ -57,16 +61,26 @@ const browser = await chromium.launch({
     '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 const result = {};
+// The frame's split from the page's status (medians over its last 120 frames, ms), and
+// the longest frame's bridge build.
+const split = (s) => ({
+  ...Object.fromEntries(['interval', 'cpu', 'build', 'passage', 'curves', 'publish', 'ui', 'paint']
+    .map((k) => [k, Number(s[`frame${k[0].toUpperCase()}${k.slice(1)}Ms`])])),
+  build_max: Number(s.buildMaxMs),
+});
 try {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  page.on('console', (m) => {
-    log.write(`[${m.type()}] ${m.text()}\n`);
-    if (m.type() === 'error') consoleErrors.push(m.text());
-  });
-  page.on('pageerror', (e) => {
-    log.write(`[pageerror] ${e}\n`);
-    consoleErrors.push(String(e));
-  });
+  const listen = (page) => {
+    page.on('console', (m) => {
+      log.write(`[${m.type()}] ${m.text()}\n`);
+      if (m.type() === 'error') consoleErrors.push(m.text());
+    });
+    page.on('pageerror', (e) => {
+      log.write(`[pageerror] ${e}\n`);
+      consoleErrors.push(String(e));
+    });
+  };
+  let page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  listen(page);
   const status = async () => page.evaluate(() => {
     const e = document.getElementById('tiedarch-status');
     return e ? { ...e.dataset } : {};
@@ -111,6 +125,7 @@ try {
     }
     rates.sort((a, b) => a - b);
     result.curves_30_passages_s = (Date.now() - t0) / 1000;
+    result.frame_while_curves = split(await status());
     result.curve_steps_per_second_median = rates[Math.floor(rates.length / 2)] ?? 0;
     result.curve_points = Number((await status()).curvePoints);
     if (!Number.isFinite(result.curves_30_passages_s) || !(result.curve_steps_per_second_median > 0)) {
@@ -128,7 +143,6 @@ try {
     await press(s.play, 'Play');
     s = await waitStatus('playing', (s) => s.status === 'playing', 10000);
     s = await waitStatus('12 steps of the passage', (s) => Number(s.steps) >= 12, 60000);
-    result.steps_per_second_playing = Number(s.stepsPerSecond);
     await page.waitForTimeout(500);
     const shot = path.join(out, 'web-page.png');
     const png = await page.screenshot({ path: shot });
@@ -189,6 +203,46 @@ try {
     await page.setInputFiles('#tiedarch-file', path.join(root, 'assets/scenarios/beam.toml'));
     s = await waitStatus('the beam scenario', (s) => s.message === 'Loaded beam.toml.'
       && (s.status === 'playing' || s.status === 'paused' || s.status === 'finished'), 60000);
+  }
+  await page.close();
+
+  // The passage alone (no curves), played at the slider's top rate and far beyond it:
+  // its steps per second from the page's own clock (data-now-ms), from its 12th step to
+  // its end or 4 s on; and the solver's own steps/s readings meanwhile (their median).
+  for (const rate of [10, 1000]) {
+    page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    listen(page);
+    await page.goto(`http://127.0.0.1:${port}/?${['paused', 'curves=off', `rate=${rate}`, query].filter(Boolean).join('&')}`);
+    s = await waitStatus('the bridge (paused, no curves)', (s) => s.status === 'paused', 120000);
+    const box = await page.locator('#tiedarch-canvas').boundingBox();
+    const [x, y, w, h] = (s.play ?? '').split(',').map(Number);
+    await page.mouse.click(box.x + x + w / 2, box.y + y + h / 2);
+    const a = await waitStatus('12 steps played', (s) => Number(s.steps) >= 12, 60000);
+    const readings = [];
+    let b = a;
+    const t0 = Date.now();
+    while (b.status === 'playing' && Date.now() - t0 < 4000) {
+      await page.waitForTimeout(50);
+      b = await status();
+      const r = Number(b.stepsPerSecond);
+      if (b.status === 'playing' && r > 0) readings.push(r);
+    }
+    readings.sort((p, q) => p - q);
+    const steps = Number(b.steps) - Number(a.steps);
+    const seconds = (Number(b.nowMs) - Number(a.nowMs)) / 1000;
+    const played = {
+      rate,
+      steps,
+      steps_per_second: steps / seconds,
+      sim_seconds_per_second: (Number(b.time) - Number(a.time)) / seconds,
+      readings_median: readings[Math.floor(readings.length / 2)] ?? 0,
+      frame: split(b),
+    };
+    result[`playing_rate_${rate}`] = played;
+    if (!(Number.isFinite(played.steps_per_second) && played.steps_per_second > 0)) {
+      fail(`playing at rate ${rate}: steps/s not finite: ${JSON.stringify(played)}`);
+    }
+    await page.close();
   }
   result.wall_ms = Date.now() - started;
 } catch (e) {
