@@ -166,14 +166,6 @@ impl Timing {
         self.max = self.recent.iter().copied().fold(0.0, f32::max);
         self.mean = self.recent.iter().sum::<f32>() / self.recent.len() as f32;
     }
-
-    /// Their median (0 without values): a slow frame, such as the one that builds the
-    /// bridge, does not move it.
-    pub fn median(&self) -> f32 {
-        let mut sorted = self.recent.clone();
-        sorted.sort_by(f32::total_cmp);
-        sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
-    }
 }
 
 /// Frame-time statistics for the debug readout.

@@ -441,13 +441,30 @@ impl Budget {
         max_steps: usize::MAX,
         curve_steps: usize::MAX,
     };
-    /// Inside a browser frame: about half a 60 Hz frame, and at most this many steps (under
-    /// chromium's virtual time the clock stands still within a frame).
+    /// Inside a browser frame: about half a 60 Hz frame (more in slow frames:
+    /// [`Self::in_frame_of`]), and at most this many steps (under chromium's virtual time
+    /// the clock stands still within a frame; a passage's step costs about 0.5 ms in the
+    /// page on SwiftShader's machine, so a round stays near 0.1 s).
     pub const FRAME: Self = Self {
         time: Duration::from_millis(8),
-        max_steps: 64,
+        max_steps: 256,
         curve_steps: 1024,
     };
+
+    /// The most an in-frame round's time grows to in slow frames.
+    pub const SLOW_FRAME_TIME: Duration = Duration::from_millis(100);
+
+    /// This budget for a frame that came `interval` after the last one: its time grows to
+    /// a third of the interval, up to [`Self::SLOW_FRAME_TIME`]. On a software rasteriser
+    /// (SwiftShader in headless chromium) a frame takes hundreds of ms, most of them spent
+    /// waiting for the GPU process, so the fixed 8 ms left the solver a few % of the page's
+    /// time; at 60 Hz it stays 8 ms, and the step caps still bound a round.
+    pub fn in_frame_of(self, interval: Duration) -> Self {
+        Self {
+            time: self.time.max((interval / 3).min(Self::SLOW_FRAME_TIME)),
+            ..self
+        }
+    }
 }
 
 /// A duration in ms, for the frame statistics.
@@ -468,6 +485,8 @@ enum Driver {
         worker: Box<Worker>,
         queue: Vec<Command>,
         budget: Budget,
+        /// When the last round began (the frame interval stretches the budget).
+        last_round: Option<Instant>,
         started: bool,
         stopped: bool,
     },
@@ -566,6 +585,7 @@ impl SolverHandle {
                 worker: Box::new(worker),
                 queue,
                 budget,
+                last_round: None,
                 started: false,
                 stopped: false,
             },
@@ -596,6 +616,7 @@ impl SolverHandle {
             worker,
             queue,
             budget,
+            last_round,
             started,
             stopped,
         } = &mut self.driver
@@ -611,7 +632,11 @@ impl SolverHandle {
             return;
         }
         let commands: Vec<Command> = std::mem::take(queue);
-        match worker.round(commands, *budget) {
+        let now = Instant::now();
+        let this = last_round
+            .replace(now)
+            .map_or(*budget, |t| budget.in_frame_of(now.duration_since(t)));
+        match worker.round(commands, this) {
             None => *stopped = true,
             Some(changed) => {
                 let publishing = Instant::now();
@@ -1486,6 +1511,20 @@ mod tests {
             ..RunSettings::default()
         };
         SolverHandle::in_frame(scenario, settings, false, true, Box::new(|| {}), budget)
+    }
+
+    #[test]
+    fn a_slow_frame_stretches_the_round_to_a_third_of_it_up_to_the_cap() {
+        let of = |ms| Budget::FRAME.in_frame_of(Duration::from_millis(ms));
+        assert_eq!(of(16), Budget::FRAME);
+        assert_eq!(of(150).time, Duration::from_millis(50));
+        assert_eq!(of(150).max_steps, Budget::FRAME.max_steps);
+        assert_eq!(of(2_000).time, Budget::SLOW_FRAME_TIME);
+        let long = Budget {
+            time: Duration::from_secs(60),
+            ..Budget::FRAME
+        };
+        assert_eq!(long.in_frame_of(Duration::from_millis(500)), long);
     }
 
     #[test]

@@ -344,13 +344,13 @@ pub fn frame_ui(ui: &mut egui::Ui, app: &mut TiedArchApp, snap: &Snapshot) {
 
 /// Writes the state for scripts onto `#tiedarch-status` (data attributes), with the
 /// rectangles of the Play, CSV and PNG buttons (CSS px from the canvas's corner) and the
-/// frame's split, medians over the last 120 frames in ms (the bridge's build, one frame
-/// of seconds, shows in `data-build-max-ms`, the longest so far): `data-frame-interval-ms` (between
-/// frames), `-cpu-ms` (eframe's main-thread time: the app's `ui`, tessellation, painting),
-/// of it `-build-ms`, `-passage-ms`, `-curves-ms`, `-publish-ms` (the in-frame solver),
-/// `-ui-ms` (the rest of the app's `ui`: egui and the scene) and `-paint-ms` (eframe's
-/// tessellation and painting); the rest of the interval waits for the browser (the GPU
-/// process rasterises apart from the page's thread).
+/// frame's split, ms: `data-frame-interval-ms` (since the frame before), `-cpu-ms` (the
+/// frame before's main-thread time as eframe measures it: the app's `ui`, tessellation,
+/// painting), this frame's `-build-ms`, `-passage-ms`, `-curves-ms`, `-publish-ms` (the
+/// in-frame solver) and `-ui-ms` (the rest of the app's `ui`: egui and the scene), and
+/// `-paint-ms` (the frame before's tessellation and painting); the rest of the interval
+/// waits for the browser (the GPU process rasterises apart from the page's thread).
+/// `data-build-max-ms`: the longest bridge build so far (one frame).
 fn publish_status(
     state: &WebState,
     snap: &Snapshot,
@@ -392,11 +392,11 @@ fn publish_status(
         "data-message",
         state.message.as_ref().map_or("", |(_, m)| m.as_str()),
     );
-    let [build, passage, curves, publish] = stats.solver.each_ref().map(super::Timing::median);
-    let ui = stats.ui.median();
-    let cpu = stats.frame.median();
+    let last = |t: &super::Timing| t.recent.last().copied().unwrap_or(0.0);
+    let [build, passage, curves, publish] = stats.solver.each_ref().map(last);
+    let (ui, cpu) = (last(&stats.ui), last(&stats.frame));
     for (key, ms) in [
-        ("interval", stats.interval.median()),
+        ("interval", last(&stats.interval)),
         ("cpu", cpu),
         ("build", build),
         ("passage", passage),

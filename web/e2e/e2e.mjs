@@ -61,13 +61,22 @@ const browser = await chromium.launch({
     '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 const result = {};
-// The frame's split from the page's status (medians over its last 120 frames, ms), and
-// the longest frame's bridge build.
-const split = (s) => ({
-  ...Object.fromEntries(['interval', 'cpu', 'build', 'passage', 'curves', 'publish', 'ui', 'paint']
-    .map((k) => [k, Number(s[`frame${k[0].toUpperCase()}${k.slice(1)}Ms`])])),
-  build_max: Number(s.buildMaxMs),
-});
+// The frame's split (ms) from the page's status, one frame's; `frames` gathers one per
+// frame while a phase runs and `medians` sums them up.
+const split = (s) => Object.fromEntries(['interval', 'cpu', 'build', 'passage', 'curves', 'publish', 'ui', 'paint']
+  .map((k) => [k, Number(s[`frame${k[0].toUpperCase()}${k.slice(1)}Ms`])]));
+const frames = () => {
+  const seen = new Map();
+  return { add: (s) => seen.set(s.frames, split(s)), medians: () => {
+    const rows = [...seen.values()];
+    const out = { frames: rows.length };
+    for (const k of Object.keys(rows[0] ?? {})) {
+      const v = rows.map((r) => r[k]).sort((a, b) => a - b);
+      out[k] = v[Math.floor(v.length / 2)];
+    }
+    return out;
+  } };
+};
 try {
   const listen = (page) => {
     page.on('console', (m) => {
@@ -111,9 +120,11 @@ try {
     // The curves: whole passages stepped in the frames, from the bridge on.
     const t0 = Date.now();
     const rates = [];
+    const perFrame = frames();
     for (;;) {
-      await page.waitForTimeout(250);
+      await page.waitForTimeout(100);
       const c = await status();
+      perFrame.add(c);
       const r = Number(c.stepsPerSecond);
       if (r > 0) rates.push(r);
       // (Once every curve has ended the page shows no progress: its points then count.)
@@ -125,7 +136,8 @@ try {
     }
     rates.sort((a, b) => a - b);
     result.curves_30_passages_s = (Date.now() - t0) / 1000;
-    result.frame_while_curves = split(await status());
+    result.frame_while_curves = perFrame.medians();
+    result.bridge_build_ms = Number((await status()).buildMaxMs);
     result.curve_steps_per_second_median = rates[Math.floor(rates.length / 2)] ?? 0;
     result.curve_points = Number((await status()).curvePoints);
     if (!Number.isFinite(result.curves_30_passages_s) || !(result.curve_steps_per_second_median > 0)) {
@@ -219,11 +231,13 @@ try {
     await page.mouse.click(box.x + x + w / 2, box.y + y + h / 2);
     const a = await waitStatus('12 steps played', (s) => Number(s.steps) >= 12, 60000);
     const readings = [];
+    const perFrame = frames();
     let b = a;
     const t0 = Date.now();
     while (b.status === 'playing' && Date.now() - t0 < 4000) {
       await page.waitForTimeout(50);
       b = await status();
+      if (b.status === 'playing') perFrame.add(b);
       const r = Number(b.stepsPerSecond);
       if (b.status === 'playing' && r > 0) readings.push(r);
     }
@@ -236,7 +250,7 @@ try {
       steps_per_second: steps / seconds,
       sim_seconds_per_second: (Number(b.time) - Number(a.time)) / seconds,
       readings_median: readings[Math.floor(readings.length / 2)] ?? 0,
-      frame: split(b),
+      frame: perFrame.medians(),
     };
     result[`playing_rate_${rate}`] = played;
     if (!(Number.isFinite(played.steps_per_second) && played.steps_per_second > 0)) {
