@@ -443,11 +443,12 @@ impl Budget {
     };
     /// Inside a browser frame: about half a 60 Hz frame (more in slow frames:
     /// [`Self::in_frame_of`]), and at most this many steps (under chromium's virtual time
-    /// the clock stands still within a frame; a passage's step costs about 0.5 ms in the
-    /// page on SwiftShader's machine, so a round stays near 0.1 s).
+    /// the clock stands still within a frame; a passage's step costs about 2 ms in the
+    /// page on SwiftShader's 2-core machine, so such a round stays near 0.25 s; in real
+    /// time the clock ends it first).
     pub const FRAME: Self = Self {
         time: Duration::from_millis(8),
-        max_steps: 256,
+        max_steps: 128,
         curve_steps: 1024,
     };
 
