@@ -178,6 +178,10 @@ pub struct FrameStats {
     pub frame: Timing,
     /// Wall time between frames (egui's frame interval), ms.
     pub interval: Timing,
+    /// The in-frame solver's part of `ui` ([`solver::RoundTimes`]; zeros natively, where
+    /// the solver has its thread), ms: handling commands (building a bridge), stepping the
+    /// passage, stepping the DAF curves, publishing.
+    pub solver: [Timing; 4],
     /// Frames drawn.
     pub frames: u64,
 }
@@ -500,6 +504,15 @@ impl eframe::App for TiedArchApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
         self.solver.pump();
+        let round = self.solver.round_times();
+        for (t, ms) in self.stats.solver.iter_mut().zip([
+            round.commands,
+            round.passage,
+            round.curves,
+            round.publish,
+        ]) {
+            t.push(ms);
+        }
         let snap = self.solver.latest();
         self.refresh_geometry(&snap);
         let time = ui.input(|i| i.time);

@@ -420,6 +420,19 @@ pub struct Budget {
     pub curve_steps: usize,
 }
 
+/// Where the in-frame driver's last round went, ms (the page's frame split).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RoundTimes {
+    /// Handling the commands (building a bridge and its reduced model, restarting).
+    pub commands: f32,
+    /// Stepping the passage (and its companions).
+    pub passage: f32,
+    /// Stepping the DAF curves' passages.
+    pub curves: f32,
+    /// Publishing the snapshot (the current state's forces and views).
+    pub publish: f32,
+}
+
 impl Budget {
     /// The native solver thread: 20 ms of stepping before it looks at the channel again;
     /// requested steps are done at once.
@@ -428,13 +441,36 @@ impl Budget {
         max_steps: usize::MAX,
         curve_steps: usize::MAX,
     };
-    /// Inside a browser frame: about half a 60 Hz frame, and at most this many steps (under
-    /// chromium's virtual time the clock stands still within a frame).
+    /// Inside a browser frame: about half a 60 Hz frame (more in slow frames:
+    /// [`Self::in_frame_of`]), and at most this many steps (under chromium's virtual time
+    /// the clock stands still within a frame; a passage's step costs about 2 ms in the
+    /// page on SwiftShader's 2-core machine, so such a round stays near 0.25 s; in real
+    /// time the clock ends it first).
     pub const FRAME: Self = Self {
         time: Duration::from_millis(8),
-        max_steps: 64,
+        max_steps: 128,
         curve_steps: 1024,
     };
+
+    /// The most an in-frame round's time grows to in slow frames.
+    pub const SLOW_FRAME_TIME: Duration = Duration::from_millis(100);
+
+    /// This budget for a frame that came `interval` after the last one: its time grows to
+    /// a third of the interval, up to [`Self::SLOW_FRAME_TIME`]. On a software rasteriser
+    /// (SwiftShader in headless chromium) a frame takes hundreds of ms, most of them spent
+    /// waiting for the GPU process, so the fixed 8 ms left the solver a few % of the page's
+    /// time; at 60 Hz it stays 8 ms, and the step caps still bound a round.
+    pub fn in_frame_of(self, interval: Duration) -> Self {
+        Self {
+            time: self.time.max((interval / 3).min(Self::SLOW_FRAME_TIME)),
+            ..self
+        }
+    }
+}
+
+/// A duration in ms, for the frame statistics.
+fn ms(d: Duration) -> f32 {
+    d.as_secs_f32() * 1e3
 }
 
 /// Who runs the [`Worker`].
@@ -450,6 +486,8 @@ enum Driver {
         worker: Box<Worker>,
         queue: Vec<Command>,
         budget: Budget,
+        /// When the last round began (the frame interval stretches the budget).
+        last_round: Option<Instant>,
         started: bool,
         stopped: bool,
     },
@@ -548,6 +586,7 @@ impl SolverHandle {
                 worker: Box::new(worker),
                 queue,
                 budget,
+                last_round: None,
                 started: false,
                 stopped: false,
             },
@@ -578,6 +617,7 @@ impl SolverHandle {
             worker,
             queue,
             budget,
+            last_round,
             started,
             stopped,
         } = &mut self.driver
@@ -593,16 +633,31 @@ impl SolverHandle {
             return;
         }
         let commands: Vec<Command> = std::mem::take(queue);
-        match worker.round(commands, *budget) {
+        let now = Instant::now();
+        let this = last_round
+            .replace(now)
+            .map_or(*budget, |t| budget.in_frame_of(now.duration_since(t)));
+        match worker.round(commands, this) {
             None => *stopped = true,
             Some(changed) => {
+                let publishing = Instant::now();
                 if changed {
                     worker.publish(false);
                 }
+                worker.times.publish = ms(publishing.elapsed());
                 if worker.busy() {
                     (worker.wake)();
                 }
             }
+        }
+    }
+
+    /// Where the in-frame driver's last round went (zeros for the thread).
+    pub fn round_times(&self) -> RoundTimes {
+        match &self.driver {
+            Driver::InFrame { worker, .. } => worker.times,
+            #[cfg(not(target_arch = "wasm32"))]
+            Driver::Thread { .. } => RoundTimes::default(),
         }
     }
 
@@ -944,6 +999,8 @@ struct Worker {
     clock: Instant,
     /// Simulated time owed to the playback, s.
     sim_debt: f64,
+    /// Where the last round went.
+    times: RoundTimes,
 }
 
 impl Worker {
@@ -974,6 +1031,7 @@ impl Worker {
             curve_points: Vec::new(),
             clock: Instant::now(),
             sim_debt: 0.0,
+            times: RoundTimes::default(),
         }
     }
 
@@ -1196,6 +1254,8 @@ impl Worker {
             self.clock = Instant::now();
             self.sim_debt = 0.0;
         }
+        let stepping = Instant::now();
+        self.times.commands = ms(stepping.duration_since(started));
         if self.pending_steps > 0 {
             let n = self.pending_steps.min(budget.max_steps);
             self.pending_steps -= n;
@@ -1218,6 +1278,9 @@ impl Worker {
             changed |= n > 0;
             self.sim_debt = self.sim_debt.min(10.0 * dt);
         }
+        let curving = Instant::now();
+        self.times.passage = ms(curving.duration_since(stepping));
+        self.times.curves = 0.0;
         if let Some(curves) = self.curves.as_mut() {
             let left = budget.time.saturating_sub(started.elapsed());
             let (ended, steps) = curves.poll(&mut self.curve_points, left, budget.curve_steps);
@@ -1229,6 +1292,7 @@ impl Worker {
                 self.snapshot.daf_curve = Arc::new(self.curve_points.clone());
                 changed = true;
             }
+            self.times.curves = ms(curving.elapsed());
         }
         Some(changed)
     }
@@ -1463,6 +1527,20 @@ mod tests {
             ..RunSettings::default()
         };
         SolverHandle::in_frame(scenario, settings, false, true, Box::new(|| {}), budget)
+    }
+
+    #[test]
+    fn a_slow_frame_stretches_the_round_to_a_third_of_it_up_to_the_cap() {
+        let of = |ms| Budget::FRAME.in_frame_of(Duration::from_millis(ms));
+        assert_eq!(of(16), Budget::FRAME);
+        assert_eq!(of(150).time, Duration::from_millis(50));
+        assert_eq!(of(150).max_steps, Budget::FRAME.max_steps);
+        assert_eq!(of(2_000).time, Budget::SLOW_FRAME_TIME);
+        let long = Budget {
+            time: Duration::from_secs(60),
+            ..Budget::FRAME
+        };
+        assert_eq!(long.in_frame_of(Duration::from_millis(500)), long);
     }
 
     #[test]
