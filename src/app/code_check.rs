@@ -13,8 +13,8 @@ use super::style::{
 };
 use crate::analyses::bridge_code::Member;
 #[cfg(not(target_arch = "wasm32"))]
-use crate::analyses::envelope::{self, EnvelopeSpec};
-use crate::analyses::envelope::{Envelope, Point};
+use crate::analyses::envelope::EnvelopeSpec;
+use crate::analyses::envelope::{self, Envelope, Point};
 use crate::analyses::sweep::{CaseStatus, grid};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::loads::{
