@@ -77,14 +77,10 @@ impl InputError {
     }
 }
 
-/// A number as an error message shows it: in scientific notation where the plain form
-/// would run to many digits (1e300 is `1e300`, not 301 digits).
+/// A number as an error message shows it: Rust's shortest round-trip form (`1e300`, where
+/// the plain form has 301 digits).
 pub fn shown(v: f64) -> String {
-    if v.is_finite() && v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        v.to_string()
-    }
+    format!("{v:?}")
 }
 
 /// A numerical failure: a singular or indefinite matrix, a Newton iteration that does not

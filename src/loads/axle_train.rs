@@ -4,7 +4,7 @@
 //! NSA-C coincide for axles: a point mass has no ∂λ/∂t terms).
 
 use super::moving_strip::{ElementLoad, PointMass, Terms, add_point_mass};
-use crate::error::InputError;
+use crate::error::{self, InputError};
 use crate::model::Model;
 use crate::scenario::keys::{self, KeyKind, KeySpec};
 use serde::{Deserialize, Serialize};
@@ -80,10 +80,9 @@ pub const AXLE_FIELDS: [KeySpec; 3] = [
 /// Checks one field of axle `i` against its range; the error names `axle[i].field`.
 fn check_field(i: usize, spec: &KeySpec, value: f64) -> Result<(), InputError> {
     keys::check(spec, &toml::Value::Float(value)).map_err(|_| {
-        let shown = keys::shown(&toml::Value::Float(value));
         InputError::invalid(
             format!("axle[{i}].{}", spec.key),
-            shown,
+            error::shown(value),
             keys::allowed(spec),
         )
     })

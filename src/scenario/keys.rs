@@ -3,7 +3,7 @@
 //! This one table drives the checks of scenario files and of `--set`, the error messages,
 //! and the key reference in the README (`tiedarch keys --markdown`).
 
-use crate::error::InputError;
+use crate::error::{self, InputError};
 
 /// The type of a key's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -495,11 +495,11 @@ pub fn allowed(spec: &KeySpec) -> String {
     }
 }
 
-/// A value as an error message shows it: numbers in Rust's shortest round-trip form
+/// A value as an error message shows it: numbers as [`error::shown`] writes them
 /// (`1e300`, where TOML's own form has 301 digits), anything else as TOML writes it.
 pub fn shown(value: &toml::Value) -> String {
     match value {
-        toml::Value::Float(x) => format!("{x:?}"),
+        toml::Value::Float(x) => error::shown(*x),
         v => v.to_string(),
     }
 }
