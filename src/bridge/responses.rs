@@ -138,15 +138,10 @@ impl AxialStrain {
     /// in order): EA ε̄ of the total slopes (eq. of [`beam::axial_force`]) less the
     /// dead-load state's.
     fn live_axial_force(&self, slopes: &[f64], dead_axial: f64) -> f64 {
-        let eps: f64 = self
-            .points
-            .iter()
-            .zip(slopes.chunks_exact(3))
-            .map(|((w, d), live)| {
-                let [ux, vx, wx] = [0, 1, 2].map(|k| d[k] + live[k]);
-                w * beam::green_strain(ux, vx, wx)
-            })
-            .sum();
+        let mut eps = 0.0;
+        for ((w, d), live) in self.points.iter().zip(slopes.chunks_exact(3)) {
+            eps += w * beam::green_strain(d[0] + live[0], d[1] + live[1], d[2] + live[2]);
+        }
         self.ea * eps - dead_axial
     }
 }

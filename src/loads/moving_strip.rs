@@ -44,6 +44,13 @@ impl Terms {
     pub fn moves_mass(&self) -> bool {
         self.inertia || self.mass_flux || self.coriolis || self.centripetal || self.convective_flux
     }
+
+    /// Whether the moving mass's matrices are symmetric: its inertia n_iᵀ n_i and the
+    /// mass flux's point damping n_iᵀ n_i are; the Coriolis n_iᵀ n_i′, centripetal
+    /// n_iᵀ n_i″ and convective n_iᵀ n_i′ terms are not (paper Appendix eq. A.6).
+    pub fn symmetric(&self) -> bool {
+        !(self.coriolis || self.centripetal || self.convective_flux)
+    }
 }
 
 /// The moving-load models: the paper's three and the consistent moving mass. The serde

@@ -51,6 +51,7 @@ use crate::model::symmetry::Mirror;
 use crate::numerics::eigen::{self, Subspace, Wanted};
 use crate::numerics::linear::{dot, multiply};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt;
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
 use faer::perm::PermRef;
@@ -793,29 +794,36 @@ impl ReducedModel {
             [0.0, 1.0 / l, 2.0 * xi / l, 3.0 * xi * xi / l],
             [0.0, 0.0, 2.0 / (l * l), 6.0 * xi / (l * l)],
         ];
-        let combine = |out: &mut [f64], cubic: &DMatrix<f64>, d: usize, factor: f64| {
-            if factor == 0.0 {
+        // Σ_d factor_d Φ̄^(d) added to `out`: the powers' coefficients combined first, then
+        // one pass over the cubic's four columns.
+        let combine = |out: &mut [f64], cubic: &DMatrix<f64>, terms: &[(usize, f64)]| {
+            let mut coefficients = [0.0; 4];
+            for &(d, factor) in terms {
+                for (c, p) in coefficients.iter_mut().zip(&powers[d]) {
+                    *c += factor * p;
+                }
+            }
+            if coefficients.iter().all(|c| *c == 0.0) {
                 return;
             }
-            for (m, p) in powers[d].iter().enumerate() {
-                let f = factor * p;
-                if f != 0.0 {
-                    let column = cubic.column(m);
-                    out.iter_mut()
-                        .zip(column.iter())
-                        .for_each(|(o, c)| *o += f * c);
-                }
+            let [c0, c1, c2, c3] = coefficients;
+            let (columns, r) = (cubic.as_slice(), cubic.nrows());
+            let (p0, rest) = columns.split_at(r);
+            let (p1, rest) = rest.split_at(r);
+            let (p2, p3) = rest.split_at(r);
+            for ((((o, x0), x1), x2), x3) in out.iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
+                *o += c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3;
             }
         };
         if w.weight != 0.0 {
             if out.modal {
-                combine(out.force.as_mut_slice(), &t.cubics[2], 0, -w.weight);
+                combine(out.force.as_mut_slice(), &t.cubics[2], &[(0, -w.weight)]);
             }
             // Nonzero on the weight's columns only (the first ones).
             for (c, row) in &t.columns {
                 let f = row.dot(&n[2]);
                 if f != 0.0 {
-                    out.weight.local.push((*c, -w.weight * f));
+                    out.weight.add_local(*c, -w.weight * f);
                 }
             }
         }
@@ -831,17 +839,19 @@ impl ReducedModel {
             let at = out.stations.a.len();
             out.stations.a.resize(at + r, 0.0);
             if out.modal {
-                combine(&mut out.stations.a[at..], cubic, 0, 1.0);
+                combine(&mut out.stations.a[at..], cubic, &[(0, 1.0)]);
             }
             let [bm, bc, bk] = &mut out.stations.b;
             for b in [&mut *bm, &mut *bc, &mut *bk] {
                 b.resize(at + r, 0.0);
             }
-            combine(&mut bm[at..], cubic, 0, w.mass);
-            combine(&mut bc[at..], cubic, 1, w.coriolis);
-            combine(&mut bc[at..], cubic, 0, w.flux);
-            combine(&mut bk[at..], cubic, 2, w.centripetal);
-            combine(&mut bk[at..], cubic, 1, w.convective);
+            combine(&mut bm[at..], cubic, &[(0, w.mass)]);
+            combine(&mut bc[at..], cubic, &[(1, w.coriolis), (0, w.flux)]);
+            combine(
+                &mut bk[at..],
+                cubic,
+                &[(2, w.centripetal), (1, w.convective)],
+            );
             out.stations.points.push((k, n[i]));
         }
     }
@@ -1210,6 +1220,15 @@ struct ColumnForce {
 }
 
 impl ColumnForce {
+    /// Adds `force` on column `c` to its own columns (one entry per column: a strip's
+    /// Gauss points load the same few columns).
+    fn add_local(&mut self, c: usize, force: f64) {
+        match self.local.iter_mut().find(|(k, _)| *k == c) {
+            Some((_, f)) => *f += force,
+            None => self.local.push((c, force)),
+        }
+    }
+
     /// Adds it to the column forces `columns`.
     fn add_to(&self, model: &ReducedModel, columns: &mut [f64]) {
         if !self.whole.is_empty() {
@@ -1425,19 +1444,44 @@ fn refinements(r: usize) -> usize {
     (r / 12).max(2)
 }
 
-/// The effective matrix of a moving-mass step and an LU factorisation with partial pivoting
-/// of it or of an earlier step's, their storage kept from step to step.
+/// How [`Effective::lu`] holds its factors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Factors {
+    /// None yet.
+    None,
+    /// L U with partial pivoting ([`Effective::forward`], [`Effective::backward`]).
+    Lu,
+    /// Cholesky's L Lᵀ (lower triangle), of a symmetric positive definite matrix: half the
+    /// work of L U.
+    Cholesky,
+}
+
+/// The effective matrix of a moving-mass step and a factorisation of it or of an earlier
+/// step's, their storage kept from step to step: Cholesky's where the moving mass's
+/// matrices are symmetric ([`Terms::symmetric`](crate::loads::moving_strip::Terms::symmetric):
+/// the standard moving mass, whose effective matrix is then positive definite), else L U
+/// with partial pivoting.
 struct Effective {
     /// The matrix (modes × modes).
     matrix: DMatrix<f64>,
+    /// Whether it is symmetric.
+    symmetric: bool,
     /// The factors, in place.
     lu: Mat<f64>,
-    /// Whether [`Self::lu`] holds factors (of this or an earlier step's matrix).
-    factored: bool,
+    /// What [`Self::lu`] holds (the factors of this or an earlier step's matrix).
+    factors: Factors,
     /// The row permutation and its inverse.
     forward: Vec<usize>,
     backward: Vec<usize>,
-    /// The factorisation's and the solves' scratch.
+    /// Solves since the last factorisation.
+    age: u32,
+    /// Defect corrections given up in a row on the factors of the step just before (the
+    /// matrix changes too much from one step to the next for them: each step is then
+    /// factorised afresh, trying them again only every 2, 4, then 8 steps).
+    declined: u32,
+    /// Solves left to factorise without trying them.
+    waiting: u32,
+    /// The factorisations' and the solves' scratch.
     scratch: MemBuffer,
 }
 
@@ -1445,13 +1489,13 @@ impl std::fmt::Debug for Effective {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Effective")
             .field("modes", &self.matrix.nrows())
-            .field("factored", &self.factored)
+            .field("factors", &self.factors)
             .finish_non_exhaustive()
     }
 }
 
 impl Effective {
-    fn new(r: usize) -> Self {
+    fn new(r: usize, symmetric: bool) -> Self {
         let scratch = StackReq::any_of(&[
             partial_pivoting::factor::lu_in_place_scratch::<usize, f64>(
                 r,
@@ -1460,13 +1504,18 @@ impl Effective {
                 Default::default(),
             ),
             partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(r, 1, Par::Seq),
+            llt::factor::cholesky_in_place_scratch::<f64>(r, Par::Seq, Default::default()),
         ]);
         Self {
             matrix: DMatrix::zeros(r, r),
+            symmetric,
             lu: Mat::zeros(r, r),
-            factored: false,
+            factors: Factors::None,
             forward: vec![0; r],
             backward: vec![0; r],
+            age: 0,
+            declined: 0,
+            waiting: 0,
             scratch: MemBuffer::new(scratch),
         }
     }
@@ -1475,12 +1524,44 @@ impl Effective {
     /// kept from an earlier step, x ← x + (LU)⁻¹ (rhs − A x) from x = (LU)⁻¹ rhs (Newton's
     /// iteration on the linear system, whose limit is its solution: the strip's matrices
     /// change little from one step to the next), where it converges within
-    /// [`refinements`] corrections (given up as soon as its rate says it will not); else
-    /// by LU with partial pivoting of this matrix, whose
-    /// factors the next steps refine from. All on one thread: the matrix is small, and a
-    /// sweep runs its passages in parallel.
+    /// [`refinements`] corrections (given up as soon as its rate says it will not; not
+    /// tried while [`Self::declined`] says it will not); else by factorising this matrix,
+    /// whose factors the next steps refine from. All on one thread: the matrix is small,
+    /// and a sweep runs its passages in parallel.
     fn solve(&mut self, rhs: &mut [f64]) {
-        if self.factored && self.refine(rhs) {
+        self.age += 1;
+        if self.factors != Factors::None && self.waiting == 0 {
+            if self.refine(rhs) {
+                self.declined = 0;
+                return;
+            }
+            if self.age == 1 {
+                self.declined += 1;
+                self.waiting = (1 << self.declined.min(3)) - 1;
+            }
+        } else {
+            self.waiting = self.waiting.saturating_sub(1);
+        }
+        self.factorise();
+        self.age = 0;
+        self.factored_solve(rhs);
+    }
+
+    /// Factorises [`Self::matrix`]: by Cholesky where it is symmetric and positive
+    /// definite, else by L U with partial pivoting.
+    fn factorise(&mut self) {
+        self.lu.copy_from(view(&self.matrix));
+        if self.symmetric
+            && llt::factor::cholesky_in_place(
+                self.lu.as_mut(),
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.scratch),
+                Default::default(),
+            )
+            .is_ok()
+        {
+            self.factors = Factors::Cholesky;
             return;
         }
         self.lu.copy_from(view(&self.matrix));
@@ -1492,8 +1573,7 @@ impl Effective {
             MemStack::new(&mut self.scratch),
             Default::default(),
         );
-        self.factored = true;
-        self.lu_solve(rhs);
+        self.factors = Factors::Lu;
     }
 
     /// The defect correction of [`Self::solve`]; false (and `rhs` untouched) where it
@@ -1501,7 +1581,7 @@ impl Effective {
     fn refine(&mut self, rhs: &mut [f64]) -> bool {
         let r = rhs.len();
         let mut x = rhs.to_vec();
-        self.lu_solve(&mut x);
+        self.factored_solve(&mut x);
         let allowed = refinements(r);
         let mut previous = f64::INFINITY;
         for k in 1..=allowed {
@@ -1514,7 +1594,7 @@ impl Effective {
                 -1.0,
                 Par::Seq,
             );
-            self.lu_solve(&mut defect);
+            self.factored_solve(&mut defect);
             let (mut size, mut step) = (0.0_f64, 0.0_f64);
             for (x, d) in x.iter_mut().zip(&defect) {
                 *x += d;
@@ -1538,18 +1618,29 @@ impl Effective {
         false
     }
 
-    /// (LU)⁻¹ `rhs` in place with the factors held.
-    fn lu_solve(&mut self, rhs: &mut [f64]) {
+    /// The factors' inverse applied to `rhs` in place.
+    fn factored_solve(&mut self, rhs: &mut [f64]) {
         let r = rhs.len();
-        partial_pivoting::solve::solve_in_place_with_conj(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
-            PermRef::new_checked(&self.forward, &self.backward, r),
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, r, 1),
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
+        let rhs = MatMut::from_column_major_slice_mut(rhs, r, 1);
+        match self.factors {
+            Factors::Cholesky => llt::solve::solve_in_place_with_conj(
+                self.lu.as_ref(),
+                Conj::No,
+                rhs,
+                Par::Seq,
+                MemStack::new(&mut self.scratch),
+            ),
+            Factors::Lu => partial_pivoting::solve::solve_in_place_with_conj(
+                self.lu.as_ref(),
+                self.lu.as_ref(),
+                PermRef::new_checked(&self.forward, &self.backward, r),
+                Conj::No,
+                rhs,
+                Par::Seq,
+                MemStack::new(&mut self.scratch),
+            ),
+            Factors::None => unreachable!("solved before a factorisation"),
+        }
     }
 }
 
@@ -1646,6 +1737,7 @@ impl ReducedTransient {
             0.0,
         );
         let columns = vec![0.0; reduced.columns()];
+        let symmetric = settings.load.terms().symmetric();
         Ok(Self {
             bridge,
             record: Record::new(settings, schedule, first),
@@ -1661,7 +1753,7 @@ impl ReducedTransient {
             pending: Pending::default(),
             block: RECOVERY_BLOCK,
             growth,
-            effective: Effective::new(r),
+            effective: Effective::new(r, symmetric),
         })
     }
 
@@ -1892,6 +1984,12 @@ mod tests {
         })
     }
 
+    /// [`matrix`]'s symmetric part: positive definite.
+    fn symmetric_matrix(r: usize, s: f64) -> DMatrix<f64> {
+        let a = matrix(r, s);
+        (&a + a.transpose()) / 2.0
+    }
+
     #[test]
     fn the_effective_solve_refines_a_kept_factorisation_to_the_direct_solution() {
         let r = 72;
@@ -1900,23 +1998,32 @@ mod tests {
             let x = view(a).partial_piv_lu().solve(faer::ColRef::from_slice(&b));
             x.iter().copied().collect::<Vec<f64>>()
         };
-        let mut effective = Effective::new(r);
-        effective.matrix = matrix(r, 1.0);
-        let mut x = b.clone();
-        effective.solve(&mut x);
-        assert!(effective.factored);
-        // A matrix near the factored one is refined from its factors, to round-off; one
-        // far from it (the defect correction diverges) is factorised afresh.
-        for (a, refined) in [(matrix(r, 1.0001), true), (3.0 * matrix(r, 1.0), false)] {
-            effective.matrix = a.clone();
+        // The standard moving mass's matrix is symmetric positive definite and factorised
+        // by Cholesky, the others by L U.
+        type Make = fn(usize, f64) -> DMatrix<f64>;
+        let cases: [(bool, Make, Factors); 2] = [
+            (false, matrix, Factors::Lu),
+            (true, symmetric_matrix, Factors::Cholesky),
+        ];
+        for (is_symmetric, make, factors) in cases {
+            let mut effective = Effective::new(r, is_symmetric);
+            effective.matrix = make(r, 1.0);
             let mut x = b.clone();
-            let kept = effective.lu.clone();
             effective.solve(&mut x);
-            assert_eq!(effective.lu == kept, refined);
-            let exact = direct(&a);
-            let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-            for (x, e) in x.iter().zip(&exact) {
-                assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
+            assert_eq!(effective.factors, factors);
+            // A matrix near the factored one is refined from its factors, to round-off;
+            // one far from it (the defect correction diverges) is factorised afresh.
+            for (a, refined) in [(make(r, 1.0001), true), (3.0 * make(r, 1.0), false)] {
+                effective.matrix = a.clone();
+                let mut x = b.clone();
+                let kept = effective.lu.clone();
+                effective.solve(&mut x);
+                assert_eq!(effective.lu == kept, refined);
+                let exact = direct(&a);
+                let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                for (x, e) in x.iter().zip(&exact) {
+                    assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
+                }
             }
         }
     }
