@@ -9,12 +9,13 @@
 //! that bridge's sizes, and the bridge generation never goes back, so a result of an older
 //! bridge is never shown as the current one.
 //!
-//! The code check's envelope (its own thread, started and cancelled by the tab, not
-//! through a `Command`) is started with inputs at and beyond their limits, cancelled and
-//! restarted between the commands: its result and its error are shown only on the bridge
-//! they were run on (the envelope's frequencies are that bridge's), every number of a
-//! result is finite, a started run ends once cancelled (no hang), and no read the UI does
-//! (the snapshot, the code check's poll, its start) waits on the worker or the envelope.
+//! The code check's envelope (a job of the worker, started and cancelled by the tab through
+//! `Command::StartEnvelope` and `Command::CancelEnvelope`) is started with inputs at and
+//! beyond their limits, cancelled and restarted between the commands: its result and its
+//! error are shown only on the bridge they were run on (the envelope's frequencies are that
+//! bridge's), every number of a result is finite, a started run ends once cancelled (no
+//! hang), and nothing the UI does (reading the snapshot, sending the tab's commands) waits
+//! on the worker or the envelope.
 //!
 //! `WORKER_FUZZ_SEQUENCES` sets how many sequences run and `WORKER_FUZZ_LENGTH` how many
 //! commands each (default 6 × 30, for CI's debug test step).
@@ -22,7 +23,8 @@
 use std::time::{Duration, Instant};
 use tiedarch::analyses::envelope::Envelope;
 use tiedarch::analyses::sweep::CaseStatus;
-use tiedarch::app::code_check::{CodeCheck, EnvelopeInputs, TrainSet};
+use tiedarch::app::code_check::CodeCheck;
+use tiedarch::app::envelope_job::{EnvelopeInputs, TrainSet};
 use tiedarch::app::load_choice::{LoadChoice, UserTrain};
 use tiedarch::app::solver::{Budget, Command, RunSettings, RunStatus, Snapshot, SolverHandle};
 use tiedarch::loads::moving_strip::MassModel;
@@ -385,17 +387,17 @@ fn beam(settings: RunSettings) -> SolverHandle {
 /// What the code check did in a sequence.
 #[derive(Debug, Default)]
 struct Tally {
-    started: usize,
-    refused: usize,
-    /// Runs that ended (finished, failed or cancelled) and those whose envelope was shown.
+    asked: usize,
+    /// Jobs that ended (refused, finished, failed or cancelled) and those whose envelope
+    /// was shown.
     ended: usize,
     envelopes: usize,
 }
 
 impl Tally {
-    /// Counts a run that ended in the last poll (`was_running`).
+    /// Counts a job that ended in the last round (`was_running` before it).
     fn ended_now(&mut self, was_running: bool, check: &CodeCheck, s: &Snapshot) {
-        if was_running && !check.running() {
+        if was_running && !check.running(s) {
             self.ended += 1;
             self.envelopes += usize::from(check.envelope(s).is_some());
         }
@@ -429,30 +431,27 @@ fn sequence(seed: u64, length: usize, tally: &mut Tally) {
         if r.chance(0.25) {
             let action = code_check_action(&mut r);
             let context = format!("seed {seed}, before command {i}, {action:?}");
-            let snap = h.latest();
             match action {
                 CodeCheckAction::Start(inputs) => {
                     code_check.inputs = inputs;
-                    at_once("starting the envelope", || code_check.start(&snap, || {}));
-                    if code_check.running() {
-                        tally.started += 1;
-                    } else {
-                        tally.refused += 1;
-                    }
+                    code_check.start();
+                    tally.asked += 1;
                 }
                 CodeCheckAction::Cancel => code_check.cancel(),
             }
-            check_code_check(&code_check, &snap, &context);
+            at_once("sending the code check's commands", || {
+                code_check.send(&mut h)
+            });
+            check_code_check(&code_check, &h.latest(), &context);
         }
         let c = command(&mut r, &trains);
         let context = format!("seed {seed}, command {i} {c:?}");
         h.send(c);
         for _ in 0..1 + r.next() % 3 {
+            let was_running = code_check.running(&h.latest());
             h.pump();
             let snap = at_once("reading the snapshot", || h.latest());
             check(&snap, &mut generation, &context);
-            let was_running = code_check.running();
-            at_once("polling the envelope", || code_check.poll());
             tally.ended_now(was_running, &code_check, &snap);
             check_code_check(&code_check, &snap, &context);
         }
@@ -466,15 +465,16 @@ fn sequence(seed: u64, length: usize, tally: &mut Tally) {
         || code_check.inputs.from_kmh != code_check.inputs.to_kmh;
     if long || r.chance(0.5) {
         code_check.cancel();
+        code_check.send(&mut h);
     }
     let started = Instant::now();
-    while code_check.running() && started.elapsed() < Duration::from_secs(600) {
+    while code_check.running(&h.latest()) && started.elapsed() < Duration::from_secs(600) {
         std::thread::sleep(Duration::from_millis(10));
-        code_check.poll();
+        h.pump();
         tally.ended_now(true, &code_check, &h.latest());
     }
     assert!(
-        !code_check.running(),
+        !code_check.running(&h.latest()),
         "seed {seed}: the envelope still runs after {:?}",
         started.elapsed()
     );
@@ -575,8 +575,8 @@ fn paper_300_thread() -> SolverHandle {
 }
 
 /// The native app's side (issue 14): while the solver thread builds a bridge and an
-/// envelope runs on its own thread, every read the UI does in a frame (the snapshot, the
-/// code check's poll) and every command it sends returns at once.
+/// envelope runs on its own thread, every read the UI does in a frame (the snapshot) and
+/// every command it sends (the code check's included) returns at once.
 #[test]
 fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
     let mut h = paper_300_thread();
@@ -592,7 +592,7 @@ fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
     let mut frame = |h: &mut SolverHandle, code_check: &mut CodeCheck| {
         let t = Instant::now();
         let snap = h.latest();
-        code_check.poll();
+        code_check.send(h);
         slowest = slowest.max(t.elapsed());
         std::thread::sleep(Duration::from_millis(2));
         snap
@@ -604,8 +604,13 @@ fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
     }
     let built = started.elapsed();
     let snap = h.latest();
-    at_once("starting the envelope", || code_check.start(&snap, || {}));
-    assert!(code_check.running(), "{:?}", code_check.error(&snap));
+    code_check.start();
+    at_once("starting the envelope", || code_check.send(&mut h));
+    assert!(
+        code_check.running(&h.latest()),
+        "{:?}",
+        code_check.error(&snap)
+    );
     for c in [
         Command::SetParameter {
             key: "bridge.hangers".into(),
@@ -615,7 +620,8 @@ fn the_ui_never_waits_on_the_solver_thread_or_the_envelope() {
     ] {
         at_once("sending a command", || h.send(c));
     }
-    while code_check.running() || h.latest().bridge_generation == snap.bridge_generation {
+    while code_check.running(&h.latest()) || h.latest().bridge_generation == snap.bridge_generation
+    {
         let s = frame(&mut h, &mut code_check);
         check_code_check(&code_check, &s, "the threads");
         assert!(started.elapsed() < Duration::from_secs(900), "no end");

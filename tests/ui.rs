@@ -9,7 +9,7 @@ use egui_kittest::kittest::{NodeT, Queryable, by};
 use std::time::{Duration, Instant};
 use tiedarch::analyses::passage;
 use tiedarch::analyses::sweep::{self, Case, CaseStatus, Speed, Variant};
-use tiedarch::app::code_check::EnvelopeInputs;
+use tiedarch::app::envelope_job::EnvelopeInputs;
 use tiedarch::app::load_choice::LoadChoice;
 use tiedarch::app::model_choice::MassModel;
 use tiedarch::app::solver::{Command, RunSettings, RunStatus, Snapshot};
@@ -454,16 +454,16 @@ fn the_code_check_runs_an_envelope_and_names_what_governs() {
     h.run_steps(2);
     h.get_by_label("Run envelope (20 passages)").click();
     h.run_steps(1);
-    assert!(h.state().code_check.running());
+    assert!(h.state().code_check.running(&h.state().solver.latest()));
     // A safety limit only: 20 passages take 15-35 s here, several minutes on a loaded machine.
     let limit = Duration::from_secs(900);
     let started = std::time::Instant::now();
-    while h.state().code_check.running() && started.elapsed() < limit {
+    while h.state().code_check.running(&h.state().solver.latest()) && started.elapsed() < limit {
         std::thread::sleep(Duration::from_millis(200));
         h.run_steps(1);
     }
     assert!(
-        !h.state().code_check.running(),
+        !h.state().code_check.running(&h.state().solver.latest()),
         "the envelope did not finish in {limit:?}"
     );
     h.run_steps(2);
@@ -739,14 +739,17 @@ fn random_interactions_never_panic_show_nan_or_stall_a_frame() {
         h.state_mut().solver.send(Command::Pause),
         "the solver thread died"
     );
-    h.state().code_check.cancel();
+    h.state_mut().code_check.cancel();
+    h.step();
     let limit = Instant::now();
-    while h.state().code_check.running() && limit.elapsed() < Duration::from_secs(600) {
+    while h.state().code_check.running(&h.state().solver.latest())
+        && limit.elapsed() < Duration::from_secs(600)
+    {
         std::thread::sleep(Duration::from_millis(20));
         h.step();
     }
     assert!(
-        !h.state().code_check.running(),
+        !h.state().code_check.running(&h.state().solver.latest()),
         "a cancelled envelope still runs"
     );
     eprintln!(

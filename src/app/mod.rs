@@ -4,6 +4,7 @@
 
 pub mod code_check;
 pub mod curves;
+pub mod envelope_job;
 pub mod fonts;
 pub mod load_choice;
 pub mod model_choice;
@@ -557,6 +558,7 @@ impl eframe::App for TiedArchApp {
         });
         #[cfg(target_arch = "wasm32")]
         web::frame_ui(ui, self, &snap);
+        self.code_check.send(&mut self.solver);
         let busy = matches!(
             snap.status,
             solver::RunStatus::Playing | solver::RunStatus::Building

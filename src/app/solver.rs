@@ -18,6 +18,7 @@
 //! background ([`super::curves`]) whenever the bridge or the load changes.
 
 use super::curves::{self, Curves};
+use super::envelope_job::{EnvelopeInputs, EnvelopeJob, EnvelopeJobs, JobId};
 use super::load_choice::LoadChoice;
 use crate::analyses::bridge_code;
 use crate::analyses::dynamic_amplification::{self, Dafs};
@@ -109,6 +110,16 @@ pub enum Command {
     /// Run the other mass models beside the chosen one at the same speed, in lockstep (the
     /// teaching comparison); restarts from the dead-load state.
     Compare(bool),
+    /// Start the code check's envelope `job` with `inputs` on the current bridge (in place
+    /// of a running one, cancelled); it is tagged with that bridge's generation now.
+    StartEnvelope {
+        /// The job's id (the UI's, upwards).
+        job: JobId,
+        /// What to run.
+        inputs: EnvelopeInputs,
+    },
+    /// Ask the envelope `job` to stop, where it still runs.
+    CancelEnvelope(JobId),
     /// Stop the thread.
     Shutdown,
 }
@@ -321,6 +332,8 @@ pub struct Snapshot {
     pub comparing: bool,
     /// The other models' passages at the same speed (empty unless comparing).
     pub comparison: Arc<Vec<ComparisonTrack>>,
+    /// The code check's envelope jobs.
+    pub envelope: EnvelopeJobs,
 }
 
 impl Snapshot {
@@ -390,6 +403,7 @@ impl Snapshot {
             inertial: Arc::new(Vec::new()),
             comparing: false,
             comparison: Arc::new(Vec::new()),
+            envelope: EnvelopeJobs::default(),
         }
     }
 }
@@ -1001,6 +1015,8 @@ struct Worker {
     sim_debt: f64,
     /// Where the last round went.
     times: RoundTimes,
+    /// The code check's envelope while it runs.
+    envelope: Option<EnvelopeJob>,
 }
 
 impl Worker {
@@ -1032,6 +1048,7 @@ impl Worker {
             clock: Instant::now(),
             sim_debt: 0.0,
             times: RoundTimes::default(),
+            envelope: None,
         }
     }
 
@@ -1215,9 +1232,56 @@ impl Worker {
                     self.playing = keep && self.run.is_some();
                 }
             }
+            Command::StartEnvelope { job, inputs } => self.start_envelope(job, &inputs),
+            Command::CancelEnvelope(job) => {
+                if let Some(running) = self.envelope.as_ref().filter(|e| e.id() == job) {
+                    running.cancel();
+                }
+            }
             Command::Shutdown => return false,
         }
         true
+    }
+
+    /// Starts the envelope `job` on the current bridge, tagged with its generation, in
+    /// place of a running one (dropped, so cancelled); a refusal is published at once.
+    fn start_envelope(&mut self, job: JobId, inputs: &EnvelopeInputs) {
+        self.envelope = None;
+        let jobs = &mut self.snapshot.envelope;
+        jobs.taken = Some(job);
+        jobs.running = None;
+        let generation = self.snapshot.bridge_generation;
+        let started = match (&self.snapshot.bridge, &self.facts) {
+            (Some(bridge), Some(facts)) => {
+                EnvelopeJob::start(job, inputs, bridge, facts, generation)
+            }
+            _ => Err("the bridge is still being built".into()),
+        };
+        match started {
+            Ok(running) => {
+                jobs.error = None;
+                jobs.running = Some(running.progress());
+                self.envelope = Some(running);
+            }
+            Err(e) => jobs.error = Some((generation, e)),
+        }
+    }
+
+    /// Takes the envelope's progress and, once it has ended, its outcome; true where
+    /// either changed.
+    fn poll_envelope(&mut self) -> bool {
+        let Some(job) = &self.envelope else {
+            return false;
+        };
+        let jobs = &mut self.snapshot.envelope;
+        if job.take_outcome(jobs) {
+            self.envelope = None;
+            return true;
+        }
+        let progress = Some(job.progress());
+        let changed = jobs.running != progress;
+        jobs.running = progress;
+        changed
     }
 
     /// Whether the curves are still being computed.
@@ -1294,6 +1358,7 @@ impl Worker {
             }
             self.times.curves = ms(curving.elapsed());
         }
+        changed |= self.poll_envelope();
         Some(changed)
     }
 
@@ -1308,7 +1373,11 @@ impl Worker {
                     mpsc::TryRecvError::Disconnected => RecvTimeoutError::Disconnected,
                 })
             } else {
-                let wait = if self.curves_running() { 5 } else { 100 };
+                let wait = if self.curves_running() || self.envelope.is_some() {
+                    5
+                } else {
+                    100
+                };
                 rx.recv_timeout(Duration::from_millis(wait))
             };
             let commands: Vec<Command> = match first {
@@ -1653,5 +1722,118 @@ mod tests {
                 .iter()
                 .all(|l| l.split(',').count() == 10 && !l.ends_with(','))
         );
+    }
+
+    /// The in-frame worker's bridge-building pumps, then `commands` and one more round.
+    fn pumped(h: &mut SolverHandle, commands: impl IntoIterator<Item = Command>) -> Arc<Snapshot> {
+        for c in commands {
+            h.send(c);
+        }
+        h.pump();
+        h.latest()
+    }
+
+    /// An LM71 envelope at one speed (two passages with its static one).
+    fn one_speed(job: u64) -> Command {
+        Command::StartEnvelope {
+            job: JobId(job),
+            inputs: EnvelopeInputs {
+                trains: super::super::envelope_job::TrainSet::Lm71,
+                from_kmh: 200.0,
+                to_kmh: 200.0,
+                ..EnvelopeInputs::default()
+            },
+        }
+    }
+
+    /// Rounds until the envelope job has ended.
+    fn until_ended(h: &mut SolverHandle, job: u64) -> Arc<Snapshot> {
+        let started = Instant::now();
+        loop {
+            let s = pumped(h, []);
+            if !s.envelope.pending(JobId(job)) || started.elapsed().as_secs() > 600 {
+                return s;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    fn rebuild() -> Command {
+        Command::SetParameter {
+            key: "beam.elements".into(),
+            value: "12".into(),
+        }
+    }
+
+    #[test]
+    fn an_envelope_of_an_older_bridge_is_never_shown_as_the_current_ones() {
+        // The envelope ends after the bridge was rebuilt: it is tagged with the first
+        // bridge's generation, taken when the job started.
+        let mut h = in_frame(Budget::FRAME);
+        h.pump();
+        let first = pumped(&mut h, []).bridge_generation;
+        let s = pumped(&mut h, [one_speed(1)]);
+        assert!(s.envelope.pending(JobId(1)), "{:?}", s.envelope.error);
+        let s = pumped(&mut h, [rebuild()]);
+        assert!(s.bridge_generation > first);
+        let s = until_ended(&mut h, 1);
+        let finished = s.envelope.finished.as_ref().expect("an envelope");
+        assert_eq!(finished.generation, first);
+        assert_ne!(s.bridge_generation, first);
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope that failed or
+    /// was cancelled on a bridge since rebuilt showed its error under the new bridge.
+    #[test]
+    fn issue14_an_envelope_error_of_an_older_bridge_was_shown_as_the_current_ones() {
+        let mut h = in_frame(Budget::FRAME);
+        h.pump();
+        let first = pumped(&mut h, []).bridge_generation;
+        pumped(&mut h, [one_speed(1), Command::CancelEnvelope(JobId(1))]);
+        let s = until_ended(&mut h, 1);
+        let error = s.envelope.error.clone().expect("an error");
+        assert!(
+            error.0 == first && error.1.starts_with("cancelled"),
+            "{error:?}"
+        );
+        let s = pumped(&mut h, [rebuild()]);
+        assert_ne!(s.bridge_generation, first);
+        assert_eq!(
+            s.envelope.error.as_ref().map(|e| e.0),
+            Some(first),
+            "the error stays the first bridge's"
+        );
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope started while
+    /// one ran replaced it without cancelling it, and its thread ran on to the end.
+    #[test]
+    fn issue14_a_restarted_envelope_left_the_older_one_running() {
+        let shared = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
+        let mut worker = Worker::new(
+            shared,
+            Box::new(|| {}),
+            RunSettings::default(),
+            CurveDriver::Off,
+        );
+        worker.load(Scenario::load("beam", &[]).expect("beam"));
+        worker.handle(one_speed(1));
+        let first = worker.envelope.as_ref().expect("started").cancel_flag();
+        worker.handle(one_speed(2));
+        assert!(
+            first.load(std::sync::atomic::Ordering::Relaxed),
+            "the first run goes on"
+        );
+        assert_eq!(
+            worker.envelope.as_ref().map(EnvelopeJob::id),
+            Some(JobId(2))
+        );
+        let started = Instant::now();
+        while worker.envelope.is_some() && started.elapsed().as_secs() < 600 {
+            std::thread::sleep(Duration::from_millis(20));
+            worker.poll_envelope();
+        }
+        let finished = worker.snapshot.envelope.finished.as_ref();
+        assert!(finished.is_some(), "{:?}", worker.snapshot.envelope.error);
     }
 }
