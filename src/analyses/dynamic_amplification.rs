@@ -58,10 +58,12 @@ pub struct Distributions {
     pub girder_m2: Vec<Option<f64>>,
     /// Girder N DAF per element (live).
     pub girder_n: Vec<Option<f64>>,
-    /// Rib M2 DAF per node.
-    pub rib_m2: Vec<Option<f64>>,
-    /// Rib N DAF per element (live).
-    pub rib_n: Vec<Option<f64>>,
+    /// Arch M2 DAF per rib node.
+    #[serde(rename = "rib_m2")]
+    pub arch_m2: Vec<Option<f64>>,
+    /// Arch N DAF per rib element (live).
+    #[serde(rename = "rib_n")]
+    pub arch_n: Vec<Option<f64>>,
     /// Hanger DAF on the total force, per hanger.
     pub hanger_n: Vec<Option<f64>>,
     /// Hanger DAF on the force increment, per hanger.
@@ -144,8 +146,8 @@ pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Da
         arch_u3_crown: scalar(&|s| s.arch_u3_crown),
         girder_m2_max: scalar(&|s| field_max(&s.girder_m2)),
         girder_n_max: scalar(&|s| field_max(&s.girder_n)),
-        arch_m2_max: scalar(&|s| field_max(&s.rib_m2)),
-        arch_n_max: scalar(&|s| field_max(&s.rib_n)),
+        arch_m2_max: scalar(&|s| field_max(&s.arch_m2)),
+        arch_n_max: scalar(&|s| field_max(&s.arch_n)),
         hanger_n_max: scalar(&|s| field_max(&s.hanger_n)),
         hanger_dn_max: scalar(&dn),
         hanger_n_per_hanger_max: hangers(&|_| 0.0),
@@ -169,8 +171,8 @@ pub fn distributions(
         rib_nodes_x: at.rib_nodes,
         girder_m2: per(&|s| &s.girder_m2),
         girder_n: per(&|s| &s.girder_n),
-        rib_m2: per(&|s| &s.rib_m2),
-        rib_n: per(&|s| &s.rib_n),
+        arch_m2: per(&|s| &s.arch_m2),
+        arch_n: per(&|s| &s.arch_n),
         hanger_n: per(&|s| &s.hanger_n),
         hanger_dn: per_station(dynamic, reference, |s| &s.hanger_n, |i| dead_hanger[i]),
         hanger_n_static: station_max(reference, dead_hanger.len(), |s| &s.hanger_n, |_| 0.0),

@@ -60,7 +60,7 @@ impl Maxima {
         for s in samples {
             m.girder_u3_mid_m = m.girder_u3_mid_m.max(s.girder_u3_050.abs());
             m.girder_m2_nm = m.girder_m2_nm.max(field(&s.girder_m2));
-            m.arch_m2_nm = m.arch_m2_nm.max(field(&s.rib_m2));
+            m.arch_m2_nm = m.arch_m2_nm.max(field(&s.arch_m2));
             let dn = s
                 .hanger_n
                 .iter()

@@ -727,10 +727,10 @@ impl Drop for SolverHandle {
     }
 }
 
-/// A passage of the load over the bridge on the chosen integration, advanced one step at
-/// a time and recorded at every step, with its quasi-static reference computed once at the
-/// start.
-struct Passage {
+/// The passage the app plays live (beside `analyses::passage`, which runs a passage to its
+/// end): the load over the bridge on the chosen integration, advanced one step at a time
+/// and recorded at every step, with its quasi-static reference computed once at the start.
+struct LivePassage {
     bridge: Arc<PrestressedBridge>,
     stepper: Box<dyn Stepper + Send>,
     speed: f64,
@@ -763,7 +763,7 @@ fn push_sample(h: &mut History, s: &Sample) {
     h.crown_u3.push(s.arch_u3_crown);
 }
 
-impl Passage {
+impl LivePassage {
     fn new(
         bridge: Arc<PrestressedBridge>,
         facts: &ModalFacts,
@@ -921,7 +921,7 @@ impl Passage {
 /// A passage of another mass model beside the chosen one (the teaching comparison).
 struct Companion {
     model: MassModel,
-    passage: Passage,
+    passage: LivePassage,
     diverged: Option<(f64, String)>,
 }
 
@@ -943,7 +943,7 @@ impl Companion {
                     terms: model.terms(),
                     ..settings.clone()
                 };
-                Passage::new(Arc::clone(bridge), facts, &s)
+                LivePassage::new(Arc::clone(bridge), facts, &s)
                     .ok()
                     .map(|passage| Self {
                         model,
@@ -993,7 +993,7 @@ struct Worker {
     snapshot: Snapshot,
     settings: RunSettings,
     scenario: Option<Scenario>,
-    run: Option<Passage>,
+    run: Option<LivePassage>,
     companions: Vec<Companion>,
     compare: bool,
     facts: Option<Arc<ModalFacts>>,
@@ -1142,7 +1142,7 @@ impl Worker {
         } else {
             Vec::new()
         };
-        match Passage::new(bridge, facts, &self.settings) {
+        match LivePassage::new(bridge, facts, &self.settings) {
             Ok(run) => {
                 self.snapshot.engine =
                     engine(self.settings.integration, run.stepper.progress().modes);
@@ -1204,7 +1204,7 @@ impl Worker {
                 self.restart();
             }
             Command::Play => {
-                if self.run.as_ref().is_some_and(Passage::finished) {
+                if self.run.as_ref().is_some_and(LivePassage::finished) {
                     self.restart();
                 }
                 self.playing = self.run.is_some();
@@ -1329,7 +1329,7 @@ impl Worker {
             let now = Instant::now();
             self.sim_debt += now.duration_since(self.clock).as_secs_f64() * self.rate;
             self.clock = now;
-            let dt = self.run.as_ref().map_or(1.0, Passage::dt);
+            let dt = self.run.as_ref().map_or(1.0, LivePassage::dt);
             let mut n = 0;
             while self.sim_debt >= dt && started.elapsed() < budget.time && n < budget.max_steps {
                 self.advance(1);

@@ -33,10 +33,12 @@ pub struct Sample {
     pub girder_m2: Vec<f64>,
     /// Axial force of every girder element, N.
     pub girder_n: Vec<f64>,
-    /// M2 at every rib node, rib 0 then rib 1 ([`Probes::nodal_m2`]), N m.
-    pub rib_m2: Vec<f64>,
-    /// Axial force of every rib element, rib 0 then rib 1, N.
-    pub rib_n: Vec<f64>,
+    /// The arch's M2 at every rib node, rib 0 then rib 1 ([`Probes::nodal_m2`]), N m.
+    #[serde(rename = "rib_m2")]
+    pub arch_m2: Vec<f64>,
+    /// The arch's axial force in every rib element, rib 0 then rib 1, N.
+    #[serde(rename = "rib_n")]
+    pub arch_n: Vec<f64>,
     /// Total (dead + live) axial force of every hanger, N.
     pub hanger_n: Vec<f64>,
 }
@@ -49,8 +51,8 @@ impl Sample {
             girder_a3: Vec::new(),
             girder_m2: Vec::new(),
             girder_n: Vec::new(),
-            rib_m2: Vec::new(),
-            rib_n: Vec::new(),
+            arch_m2: Vec::new(),
+            arch_n: Vec::new(),
             hanger_n: Vec::new(),
             ..std::mem::take(self)
         };
@@ -365,12 +367,12 @@ impl Probes {
         let beam_axial = &dead_state.solution.state.beam_axial;
         let (girder_rows, mut rest) = d[self.scalar_rows()..].split_at(self.girder.rows());
         let (girder_m2, girder_n) = self.girder.forces(girder_rows, beam_axial);
-        let (mut rib_m2, mut rib_n) = (Vec::new(), Vec::new());
+        let (mut arch_m2, mut arch_n) = (Vec::new(), Vec::new());
         for rib in &self.ribs {
             let (rows, after) = rest.split_at(rib.rows());
             let (m2, n) = rib.forces(rows, beam_axial);
-            rib_m2.extend(m2);
-            rib_n.extend(n);
+            arch_m2.extend(m2);
+            arch_n.extend(n);
             rest = after;
         }
         let hanger_rows = rest;
@@ -394,8 +396,8 @@ impl Probes {
             girder_a3: a[2..].to_vec(),
             girder_m2,
             girder_n,
-            rib_m2,
-            rib_n,
+            arch_m2,
+            arch_n,
             hanger_n,
             ..self.scalars(d, a, time, front)
         }

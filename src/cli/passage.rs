@@ -146,13 +146,13 @@ fn distributions_csv(variant: &Variant, d: &Distributions) -> String {
         move |i: usize| (if i < per_rib { "rib-" } else { "rib+" }, i % per_rib)
     };
     let rib_nodes = rib(d.rib_nodes_x.len());
-    add(&rib_nodes, "node", &d.rib_nodes_x, Some(&d.rib_m2), None);
+    add(&rib_nodes, "node", &d.rib_nodes_x, Some(&d.arch_m2), None);
     add(
         &rib(d.rib_x.len()),
         "element",
         &d.rib_x,
         None,
-        Some(&d.rib_n),
+        Some(&d.arch_n),
     );
     let hangers = &variant.bridge.model.hangers;
     let per_plane = hangers.len() / 2;

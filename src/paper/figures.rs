@@ -713,15 +713,15 @@ fn girder_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
         .as_ref()
         .map_or(Vec::new(), |d| pairs(&d.girder_x, &d.girder_n))
 }
-fn rib_m2_dist(o: &Outcome) -> Vec<(f64, f64)> {
+fn arch_m2_dist(o: &Outcome) -> Vec<(f64, f64)> {
     o.distributions.as_ref().map_or(Vec::new(), |d| {
-        pairs(&half(&d.rib_nodes_x), &half(&d.rib_m2))
+        pairs(&half(&d.rib_nodes_x), &half(&d.arch_m2))
     })
 }
-fn rib_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
+fn arch_n_dist(o: &Outcome) -> Vec<(f64, f64)> {
     o.distributions
         .as_ref()
-        .map_or(Vec::new(), |d| pairs(&half(&d.rib_x), &half(&d.rib_n)))
+        .map_or(Vec::new(), |d| pairs(&half(&d.rib_x), &half(&d.arch_n)))
 }
 fn hanger_xs(r: &Results, o: &Outcome) -> Vec<f64> {
     // Hanger stations of the variant: equal steps L/(m+1).
@@ -830,8 +830,8 @@ fn fig8(r: &Results, plan: &Plan) -> Figure {
         "fig08_arch_distributions",
         "Fig. 8: DAF distributions of M2 and N along the arch (rib at X2 = −B/2, by X1)",
         &[
-            ("arch M2", "DAF Φ^M2 [-]", Mark::Line, &rib_m2_dist),
-            ("arch N (live)", "DAF Φ^N [-]", Mark::Line, &rib_n_dist),
+            ("arch M2", "DAF Φ^M2 [-]", Mark::Line, &arch_m2_dist),
+            ("arch N (live)", "DAF Φ^N [-]", Mark::Line, &arch_n_dist),
         ],
     )
 }
