@@ -248,7 +248,7 @@ fn check(s: &Snapshot, generation: &mut u64, context: &str) {
     let tracks = s
         .comparison
         .iter()
-        .flat_map(|t| [&t.history.girder_u3_050, &t.history.t, &*t.displacement]);
+        .flat_map(|t| [&*t.history.girder_u3_050, &*t.history.t, &*t.displacement]);
     let numbers = scalars
         .iter()
         .chain(series.flatten())

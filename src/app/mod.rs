@@ -2,6 +2,7 @@
 //! bridge parameters, the speed and the mass model; the 3D view; live plots. The solver
 //! runs on its own thread ([`solver`]); the UI only reads its snapshots and sends commands.
 
+pub mod append_only;
 pub mod code_check;
 pub mod curves;
 pub mod envelope_job;

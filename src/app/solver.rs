@@ -17,6 +17,7 @@
 //! run. Beside it, the DAF-versus-ϑ curves of the four mass models are computed in the
 //! background ([`super::curves`]) whenever the bridge or the load changes.
 
+use super::append_only::{Column, ColumnWriter};
 use super::curves::{self, Curves};
 use super::envelope_job::{EnvelopeInputs, EnvelopeJob, EnvelopeJobs, JobId};
 use super::load_choice::LoadChoice;
@@ -146,23 +147,72 @@ pub enum RunStatus {
     Rejected(String),
 }
 
-/// Time series of a run, one entry per step.
+/// Time series of a run, one entry per step, as published: prefixes of the recording's
+/// append-only columns ([`HistoryWriter`]), shared, not copied.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct History {
     /// Time, s.
-    pub t: Vec<f64>,
+    pub t: Column,
     /// Strip front X1, m.
-    pub front: Vec<f64>,
+    pub front: Column,
     /// Girder U3 at 0.5 L, m (relative to the dead state).
-    pub girder_u3_050: Vec<f64>,
+    pub girder_u3_050: Column,
     /// Girder U3 at 0.75 L, m.
-    pub girder_u3_075: Vec<f64>,
+    pub girder_u3_075: Column,
     /// Girder vertical acceleration at 0.5 L, m/s².
-    pub girder_acc_050: Vec<f64>,
+    pub girder_acc_050: Column,
     /// Girder vertical acceleration at 0.75 L, m/s².
-    pub girder_acc_075: Vec<f64>,
+    pub girder_acc_075: Column,
     /// Crown U3 (mean of the ribs), m.
-    pub crown_u3: Vec<f64>,
+    pub crown_u3: Column,
+}
+
+/// The recording side of a [`History`]: a column writer per series, appended to at every
+/// step; a publication ([`Self::published`]) costs a pointer per column.
+#[derive(Default)]
+struct HistoryWriter {
+    t: ColumnWriter,
+    front: ColumnWriter,
+    girder_u3_050: ColumnWriter,
+    girder_u3_075: ColumnWriter,
+    girder_acc_050: ColumnWriter,
+    girder_acc_075: ColumnWriter,
+    crown_u3: ColumnWriter,
+}
+
+impl HistoryWriter {
+    /// The recording of `samples`.
+    fn of(samples: &[Sample]) -> Self {
+        let mut h = Self::default();
+        for s in samples {
+            h.push(s);
+        }
+        h
+    }
+
+    /// Appends a sample's recorded scalars.
+    fn push(&mut self, s: &Sample) {
+        self.t.push(s.time);
+        self.front.push(s.front);
+        self.girder_u3_050.push(s.girder_u3_050);
+        self.girder_u3_075.push(s.girder_u3_075);
+        self.girder_acc_050.push(s.girder_a3_050);
+        self.girder_acc_075.push(s.girder_a3_075);
+        self.crown_u3.push(s.arch_u3_crown);
+    }
+
+    /// The history so far, shared.
+    fn published(&self) -> History {
+        History {
+            t: self.t.column(),
+            front: self.front.column(),
+            girder_u3_050: self.girder_u3_050.column(),
+            girder_u3_075: self.girder_u3_075.column(),
+            girder_acc_050: self.girder_acc_050.column(),
+            girder_acc_075: self.girder_acc_075.column(),
+            crown_u3: self.crown_u3.column(),
+        }
+    }
 }
 
 /// One mass model of the side-by-side comparison, as published.
@@ -737,30 +787,12 @@ struct LivePassage {
     strip_length: f64,
     coach_length: Option<f64>,
     train: Option<Arc<Train>>,
-    history: History,
+    history: HistoryWriter,
     /// The reference's samples (the run's DAFs at its end) and as a history (the plots).
     reference_samples: Vec<Sample>,
     reference: Arc<History>,
     hanger_dn_max: Vec<f64>,
     hanger_ref_max: Vec<f64>,
-}
-
-fn history_of(samples: &[Sample]) -> History {
-    let mut h = History::default();
-    for s in samples {
-        push_sample(&mut h, s);
-    }
-    h
-}
-
-fn push_sample(h: &mut History, s: &Sample) {
-    h.t.push(s.time);
-    h.front.push(s.front);
-    h.girder_u3_050.push(s.girder_u3_050);
-    h.girder_u3_075.push(s.girder_u3_075);
-    h.girder_acc_050.push(s.girder_a3_050);
-    h.girder_acc_075.push(s.girder_a3_075);
-    h.crown_u3.push(s.arch_u3_crown);
 }
 
 impl LivePassage {
@@ -808,11 +840,11 @@ impl LivePassage {
                 *m = m.max((n - d).abs());
             }
         }
-        let history = history_of(&record.history);
+        let history = HistoryWriter::of(&record.history);
         Ok(Self {
             hanger_dn_max: vec![0.0; dead.len()],
             hanger_ref_max,
-            reference: Arc::new(history_of(&reference)),
+            reference: Arc::new(HistoryWriter::of(&reference).published()),
             reference_samples: reference,
             history,
             speed,
@@ -856,7 +888,7 @@ impl LivePassage {
             StepOutcome::Finished => Ok(false),
             StepOutcome::Advanced { .. } => {
                 if let Some(s) = self.stepper.progress().record.history.last() {
-                    push_sample(&mut self.history, s);
+                    self.history.push(s);
                     let dead = &self.bridge.dead.hanger_forces;
                     for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
                         let dn = (n - d).abs();
@@ -968,7 +1000,7 @@ impl Companion {
         ComparisonTrack {
             model: self.model,
             displacement: Arc::new(self.passage.stepper.state().displacement),
-            history: Arc::new(self.passage.history.clone()),
+            history: Arc::new(self.passage.history.published()),
             diverged: self.diverged.clone(),
         }
     }
@@ -1505,7 +1537,7 @@ impl Worker {
             s.train = run.train.clone();
             s.inertial = Arc::new(run.inertial_forces(&state));
             s.displacement = Arc::new(state.displacement);
-            s.history = Arc::new(run.history.clone());
+            s.history = Arc::new(run.history.published());
             s.reference = Arc::clone(&run.reference);
             // Four FFTs of the whole record, here rather than in every frame of the UI: at
             // every publication while paused, every ACCELERATION_VIEW_INTERVAL_S while
