@@ -173,15 +173,7 @@ pub fn lanczos(
         }
         positive_mass(squared, mass_scale, dot(&w, &w))?;
         let norm = squared.max(0.0).sqrt();
-        // No new direction: an invariant subspace. Restart with a fresh vector (the block
-        // decouples); where no fresh vector adds one either, the basis spans every
-        // direction the operator reaches (K⁻¹M has the rank of M, fewer than n where some
-        // equations carry no mass; the subspace's dimension where one is asked for), and
-        // its Ritz pairs are every eigenpair there is. A small norm makes the estimates
-        // large, so the vector was orthogonalised in full before this test; of a fresh
-        // start, what the semi-orthogonal basis leaves is round-off of its own size.
-        let exhausted = !basis.is_empty()
-            && (norm <= 1e-12 * scale || fresh_norm.is_some_and(|f| norm <= FRESH_DIRECTION * f));
+        let exhausted = !basis.is_empty() && no_new_direction(norm, scale, fresh_norm);
         if exhausted && attempts < 8 {
             w = fresh(seed);
             seed += 1;
@@ -203,29 +195,15 @@ pub fn lanczos(
             (restarted, attempts) = (false, 0);
             basis.extend(w.iter().map(|x| x / norm));
             m_basis.extend(mw.iter().map(|x| x / norm));
-            let j = basis.len() / n;
-            w = op(m_basis[(j - 1) * n..].to_vec());
-            // The three-term recurrence, w −= β q_{j−1}, then α = wᵀ M q_j and w −= α q_j
-            // (Paige's order); a full reorthogonalisation then removes round-off alone.
-            if let (Some(b), true) = (beta.last(), j > 1) {
-                let previous = &basis[(j - 2) * n..(j - 1) * n];
-                w.iter_mut()
-                    .zip(previous)
-                    .for_each(|(wi, qi)| *wi -= b * qi);
-            }
-            let a = dot(&w, &m_basis[(j - 1) * n..]);
-            alpha.push(a);
-            let q = &basis[(j - 1) * n..];
-            w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+            w = op(m_basis[m_basis.len() - n..].to_vec());
+            three_term(&mut w, (&basis, &m_basis), &beta, n, &mut alpha);
         }
         let j = basis.len() / n;
         if exhausted || j >= next_check || j == n {
             let last_beta = if exhausted {
                 0.0
             } else {
-                let mut r = w.clone();
-                orthogonalise(&mut r, &basis, &m_basis, n);
-                dot(&r, &multiply(m, &r)).max(0.0).sqrt()
+                residual_norm(&w, (&basis, &m_basis), m, n)
             };
             if let Some(mut pairs) = ritz_pairs(
                 (&alpha, &beta),
@@ -242,6 +220,49 @@ pub fn lanczos(
             next_check = (j + step(j)).min(n);
         }
     }
+}
+
+/// Whether the new vector of M-norm `norm` adds no direction (`scale` the tridiagonal's
+/// largest α; `fresh_norm` a fresh start's norm before it was orthogonalised): an invariant
+/// subspace. Lanczos then restarts with a fresh vector (the block decouples); where no fresh
+/// vector adds one either, the basis spans every direction the operator reaches (K⁻¹M has
+/// the rank of M, fewer than n where some equations carry no mass; the subspace's dimension
+/// where one is asked for), and its Ritz pairs are every eigenpair there is. A small norm
+/// makes the estimates large, so the vector was orthogonalised in full before this test;
+/// of a fresh start, what the semi-orthogonal basis leaves is round-off of its own size.
+fn no_new_direction(norm: f64, scale: f64, fresh_norm: Option<f64>) -> bool {
+    norm <= 1e-12 * scale || fresh_norm.is_some_and(|f| norm <= FRESH_DIRECTION * f)
+}
+
+/// The three-term recurrence on w = Op M q_j, q_j the basis's last vector (column-major,
+/// `n` rows; M Q beside it): w −= β q_{j−1} (where j > 1), then α = wᵀ M q_j, pushed, and
+/// w −= α q_j (Paige's order); a full reorthogonalisation then removes round-off alone.
+fn three_term(
+    w: &mut [f64],
+    (basis, m_basis): (&[f64], &[f64]),
+    beta: &[f64],
+    n: usize,
+    alpha: &mut Vec<f64>,
+) {
+    let j = basis.len() / n;
+    if let (Some(b), true) = (beta.last(), j > 1) {
+        let previous = &basis[(j - 2) * n..(j - 1) * n];
+        w.iter_mut()
+            .zip(previous)
+            .for_each(|(wi, qi)| *wi -= b * qi);
+    }
+    let a = dot(w, &m_basis[(j - 1) * n..]);
+    alpha.push(a);
+    let q = &basis[(j - 1) * n..];
+    w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= a * qi);
+}
+
+/// The M-norm of what of `w` the basis (and M Q beside it) does not span: the β after the
+/// tridiagonal's last row, for the Ritz pairs' error bounds.
+fn residual_norm(w: &[f64], (basis, m_basis): (&[f64], &[f64]), m: &SparseMatrix, n: usize) -> f64 {
+    let mut r = w.to_vec();
+    orthogonalise(&mut r, basis, m_basis, n);
+    dot(&r, &multiply(m, &r)).max(0.0).sqrt()
 }
 
 /// The loss of orthogonality the basis may have before a new vector is orthogonalised
