@@ -226,6 +226,9 @@ fn draw_panel<DB: DrawingBackend>(
     builder
         .caption(&p.title, title_font)
         .margin(8)
+        // Room for half the last x tick label ("500.0" is 32 px wide at 14 px), which
+        // plotters centres on its tick at the plot's right edge.
+        .margin_right(24)
         .x_label_area_size(if p.secondary_x.is_some() { 62 } else { 40 })
         .y_label_area_size(62);
     let label_font = (FONT, 14).into_font();
