@@ -3,6 +3,79 @@
 
 use std::path::PathBuf;
 
+/// Why an equilibrium state is not stable, typed where a caller reads more than the words
+/// (the paper's report and panels read the compressed hangers).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Instability {
+    /// Hangers in compression in a zero configuration (a cable cannot carry it, and a
+    /// compressed hanger's negative initial-stress stiffness makes K_T0 indefinite).
+    CompressedHangers {
+        /// Compressed hangers in all, both planes counted.
+        count: usize,
+        /// The most compressed hanger of every station with one, by ascending X1.
+        hangers: Vec<CompressedHanger>,
+    },
+    /// Anything else, in words.
+    Other {
+        /// What is unstable and why.
+        detail: String,
+    },
+}
+
+/// A station's most compressed hanger.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CompressedHanger {
+    /// Its number in its plane, counted from X1 = 0.
+    pub number: usize,
+    /// Its station, m.
+    pub x1_m: f64,
+    /// Its axial force, N (≤ 0).
+    pub force_n: f64,
+    /// Whether the hangers of both planes at the station are in compression.
+    pub both_planes: bool,
+}
+
+/// How many compressed stations the message names.
+const NAMED_STATIONS: usize = 4;
+
+impl std::fmt::Display for Instability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::CompressedHangers { count, hangers } => {
+                let named: Vec<String> = hangers
+                    .iter()
+                    .take(NAMED_STATIONS)
+                    .map(|h| {
+                        format!(
+                            "hanger {} at X1 = {:.2} m: {:.1} kN{}",
+                            h.number,
+                            h.x1_m,
+                            h.force_n / 1e3,
+                            if h.both_planes {
+                                " (both planes)"
+                            } else {
+                                " (one plane)"
+                            }
+                        )
+                    })
+                    .collect();
+                write!(
+                    f,
+                    "{count} hanger(s) in compression ({}{}): holding every anchor at zero displacement (eq. 1-2) needs compressed hangers here, which a cable cannot carry; their negative initial-stress stiffness makes K_T0 indefinite, so even a moving force grows without bound",
+                    named.join("; "),
+                    if hangers.len() > named.len() {
+                        "; …"
+                    } else {
+                        ""
+                    }
+                )
+            }
+            Self::Other { detail } => f.write_str(detail),
+        }
+    }
+}
+
 /// A rejected input: a scenario key, a command-line value or a file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InputError {
@@ -149,7 +222,7 @@ pub enum SolverError {
         /// Which state, of which structure.
         what: String,
         /// What is unstable and why.
-        detail: String,
+        detail: Instability,
     },
     /// A non-finite number appeared.
     #[error("{what}: a non-finite value appeared ({detail})")]

@@ -17,10 +17,10 @@ use proptest::prelude::*;
 use proptest::sample::select;
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
-use tiedarch::error::InputError;
+use tiedarch::error::{CompressedHanger, InputError, Instability};
 use tiedarch::loads::axle_train::AxleTrain;
 use tiedarch::loads::trains::Train;
-use tiedarch::paper::{self, Outcome, Trace};
+use tiedarch::paper::{self, Failure, Outcome, Trace};
 use tiedarch::scenario::Scenario;
 use tiedarch::scenario::keys::{KEYS, KeyKind, KeySpec};
 
@@ -557,7 +557,21 @@ fn cache_entry() -> impl Strategy<Value = Outcome> {
                 diverged,
                 unstable: !diverged && steps == 0,
                 stability_limit_theta: (steps == 0).then_some(0.546),
-                failed: message.clone(),
+                failed: message.as_ref().map(|_| {
+                    if steps % 2 == 0 {
+                        Failure::Other
+                    } else {
+                        Failure::Unstable(Instability::CompressedHangers {
+                            count: steps,
+                            hangers: vec![CompressedHanger {
+                                number: steps,
+                                x1_m: theta,
+                                force_n: -lp_ratio * 1e3,
+                                both_planes: diverged,
+                            }],
+                        })
+                    }
+                }),
                 diverged_at_s: diverged.then_some(theta.abs()),
                 message,
                 steps,

@@ -22,7 +22,7 @@
 //! negative initial-stress stiffness) or a tangent K_T0 that is not positive definite.
 
 use crate::assembly::Assembler;
-use crate::error::SolverError;
+use crate::error::{CompressedHanger, Instability, SolverError};
 use crate::model::Model;
 use crate::numerics::linear::{Factorization, LinearSolver};
 use crate::numerics::static_newton::{self, StaticSolution};
@@ -151,16 +151,21 @@ pub fn solve_in_steps(
     }
 }
 
-/// The position of hanger `h` in words: its number in its plane counted from X1 = 0 and its
-/// station.
-fn hanger_name(model: &Model, h: usize) -> String {
+/// Hanger `h` in compression `force_n` (in `planes` planes): its number in its plane counted
+/// from X1 = 0 and its station.
+fn compressed_hanger(model: &Model, h: usize, force_n: f64, planes: usize) -> CompressedHanger {
     let hanger = &model.hangers[h];
     let number = model.hangers[..h]
         .iter()
         .filter(|g| g.plane == hanger.plane)
         .count()
         + 1;
-    format!("hanger {number} at X1 = {:.2} m", hanger.x1)
+    CompressedHanger {
+        number,
+        x1_m: hanger.x1,
+        force_n,
+        both_planes: planes > 1,
+    }
 }
 
 /// Refuses a zero configuration that is not a stable equilibrium, naming the state as
@@ -199,40 +204,23 @@ pub fn check_stable(
     }
     if !compressed.is_empty() {
         compressed.sort_by_key(|c| c.0);
-        let count: usize = compressed.iter().map(|c| c.2).sum();
-        let named: Vec<String> = compressed
-            .iter()
-            .take(4)
-            .map(|&(station, n, planes)| {
-                format!(
-                    "{}: {:.1} kN{}",
-                    hanger_name(model, station),
-                    n / 1e3,
-                    if planes > 1 {
-                        " (both planes)"
-                    } else {
-                        " (one plane)"
-                    }
-                )
-            })
-            .collect();
         return Err(SolverError::Unstable {
             what: what.to_string(),
-            detail: format!(
-                "{count} hanger(s) in compression ({}{}): holding every anchor at zero displacement (eq. 1-2) needs compressed hangers here, which a cable cannot carry; their negative initial-stress stiffness makes K_T0 indefinite, so even a moving force grows without bound",
-                named.join("; "),
-                if compressed.len() > named.len() {
-                    "; …"
-                } else {
-                    ""
-                }
-            ),
+            detail: Instability::CompressedHangers {
+                count: compressed.iter().map(|c| c.2).sum(),
+                hangers: compressed
+                    .iter()
+                    .map(|&(station, n, planes)| compressed_hanger(model, station, n, planes))
+                    .collect(),
+            },
         });
     }
     if !matches!(zero.solution.factorization, Factorization::Cholesky(_)) {
         return Err(SolverError::Unstable {
             what: what.to_string(),
-            detail: "its tangent stiffness K_T0 is not positive definite (its Cholesky factorisation fails) although every hanger is in tension: a member buckles under the dead load".into(),
+            detail: Instability::Other {
+                detail: "its tangent stiffness K_T0 is not positive definite (its Cholesky factorisation fails) although every hanger is in tension: a member buckles under the dead load".into(),
+            },
         });
     }
     Ok(())

@@ -11,7 +11,7 @@
 
 use super::linear::{LinearSolver, add_scaled, diagonal, dot, multiply};
 use crate::assembly::SparseMatrix;
-use crate::error::SolverError;
+use crate::error::{Instability, SolverError};
 use faer::diag::{DiagMut, DiagRef};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{
@@ -333,9 +333,11 @@ fn positive_mass(squared: f64, mass_scale: f64, w2: f64) -> Result<(), SolverErr
     if squared < -1e-9 * mass_scale * w2 {
         return Err(SolverError::Unstable {
             what: "the mass matrix M".into(),
-            detail: format!(
-                "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
-            ),
+            detail: Instability::Other {
+                detail: format!(
+                    "it is not positive semidefinite (wᵀMw = {squared:.3e} for a vector of the Lanczos basis): a member of negative mass"
+                ),
+            },
         });
     }
     Ok(())

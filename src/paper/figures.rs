@@ -4,7 +4,7 @@
 
 use super::plot::{Figure, Mark, Panel, Series, model_colour, model_label, shade};
 use super::report::PAPER_RESONANCE;
-use super::{Integration, Job, Options, Outcome, Results, Trace};
+use super::{Failure, Integration, Job, Options, Outcome, Results, Trace};
 use crate::analyses::dynamic_amplification::Distributions;
 use crate::analyses::spectrum;
 use crate::error::{Error, InputError};
@@ -219,18 +219,20 @@ fn curve(
     (ok, diverged)
 }
 
-/// Why a variant has no result, in a few words for a panel's note: the clause of the
-/// error before its details (the variant's own name left out where it says which).
-fn failure_in_brief(why: &str) -> String {
-    let clause = why.split(':').next().unwrap_or(why);
-    if clause.contains("is not a stable equilibrium") {
-        return "no stable dead-load state".into();
+/// Why the variant of `o` has no result, in a few words for a panel's note (None where it
+/// has one): no stable dead-load state, else the clause of the error before its details.
+fn failure_in_brief(o: &Outcome) -> Option<String> {
+    let failure = o.failed.as_ref()?;
+    if let Failure::Unstable(_) = failure {
+        return Some("no stable dead-load state".into());
     }
+    let why = o.message.as_deref().unwrap_or("the variant");
+    let clause = why.split(':').next().unwrap_or(why);
     let mut brief: String = clause.chars().take(48).collect();
     if clause.chars().count() > 48 {
         brief.push('…');
     }
-    format!("{brief} failed")
+    Some(format!("{brief} failed"))
 }
 
 /// Adds a model's curve (where it has values) and its diverged crosses (y filled in by
@@ -768,12 +770,10 @@ fn parameter_figure(r: &Results, plan: &Plan, study: &ParameterStudy<'_>) -> Fig
                 let colour = shade(model_colour(m.name()), 0.55 * (1.0 - i as f64 / n));
                 if let Some(why) = thetas
                     .iter()
-                    .find_map(|&t| r.get(&job(m, t)).and_then(|o| o.failed.clone()))
+                    .find_map(|&t| r.get(&job(m, t)).and_then(failure_in_brief))
                 {
-                    p.notes.push(format!(
-                        "{label}: no result ({}, see REPORT)",
-                        failure_in_brief(&why)
-                    ));
+                    p.notes
+                        .push(format!("{label}: no result ({why}, see REPORT)"));
                 }
                 let c = curve(r, thetas, |t| job(m, t), *value);
                 add_curve(&mut p, label.clone(), colour, Mark::nth(i), c);

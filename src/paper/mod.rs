@@ -17,7 +17,7 @@ use crate::analyses::modal::Mode;
 use crate::analyses::passage::Peak;
 use crate::analyses::sweep::{self, Case, CaseStatus, Speed, Variant};
 use crate::atomic_file::write_atomically;
-use crate::error::{Error, InputError};
+use crate::error::{Error, InputError, Instability, SolverError};
 use crate::loads::moving_strip::MassModel;
 use crate::scenario::Scenario;
 use crate::shard::hash;
@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 /// Bump when a change of the code changes results (part of every cache key, with the
 /// crate version).
-pub const CACHE_SCHEMA: u32 = 6;
+pub const CACHE_SCHEMA: u32 = 7;
 
 pub use crate::solvers::transient::Integration;
 
@@ -158,8 +158,9 @@ pub struct Outcome {
     #[serde(default)]
     pub stability_limit_theta: Option<f64>,
     /// Why the passage could not be run at all (the variant's dead-load state or modes
-    /// failed, or its quasi-static reference): no result.
-    pub failed: Option<String>,
+    /// failed, or its quasi-static reference): no result. The words are in
+    /// [`Self::message`].
+    pub failed: Option<Failure>,
     /// The time it stopped, s (diverged runs).
     pub diverged_at_s: Option<f64>,
     /// Why it stopped.
@@ -178,6 +179,27 @@ pub struct Outcome {
     pub distributions: Option<Distributions>,
     /// Time histories (Fig. 6 jobs).
     pub trace: Option<Trace>,
+}
+
+/// Why a passage could not be run at all, typed: the report's findings and the panels'
+/// notes read it (the words are the outcome's `message`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// The variant's dead-load state is not a stable equilibrium, and why.
+    Unstable(Instability),
+    /// Anything else.
+    Other,
+}
+
+impl Failure {
+    /// The failure of the error `e`.
+    pub fn of(e: &Error) -> Self {
+        match e {
+            Error::Solver(SolverError::Unstable { detail, .. }) => Self::Unstable(detail.clone()),
+            _ => Self::Other,
+        }
+    }
 }
 
 /// The cached outcomes by job, and the base variant (for the modes).
@@ -266,7 +288,7 @@ fn failed(job: &Job, key: String, e: &Error) -> Outcome {
         diverged: false,
         unstable: false,
         stability_limit_theta: None,
-        failed: Some(e.to_string()),
+        failed: Some(Failure::of(e)),
         diverged_at_s: None,
         message: Some(e.to_string()),
         steps: 0,

@@ -7,7 +7,8 @@ use super::figures::{
     hanger_increment, hanger_total,
 };
 use super::plot::Figure;
-use super::{Job, Outcome};
+use super::{Failure, Job, Outcome};
+use crate::error::{CompressedHanger, Instability};
 use crate::loads::moving_strip::MassModel;
 
 /// Table 1 (X1/L = 0.75) of the paper: per ϑ, (MFM, SA) for L_p/L = 0.25, 0.5, 0.75, 1.
@@ -312,6 +313,33 @@ impl<'a> Context<'a> {
             .collect()
     }
 
+    /// The most compressed hanger of the first half of the span (the bridges are
+    /// symmetric) of every value whose variant was refused for compressed hangers, from its
+    /// typed failure, with the value.
+    fn most_compressed<T: Copy>(
+        &self,
+        values: &[T],
+        job: impl Fn(MassModel, f64, T) -> Job,
+    ) -> Vec<(T, CompressedHanger)> {
+        values
+            .iter()
+            .filter_map(|&v| {
+                let hangers = self.plan.param_thetas.iter().find_map(|&t| {
+                    match &self.r.get(&job(MassModel::Mfm, t, v))?.failed {
+                        Some(Failure::Unstable(Instability::CompressedHangers {
+                            hangers, ..
+                        })) => Some(hangers),
+                        _ => None,
+                    }
+                })?;
+                hangers[..hangers.len().div_ceil(2)]
+                    .iter()
+                    .min_by(|a, b| a.force_n.total_cmp(&b.force_n))
+                    .map(|h| (v, h.clone()))
+            })
+            .collect()
+    }
+
     /// The εF values without a stable dead-load state, as written in the report.
     fn failed_eps_f(&self) -> Vec<String> {
         let plan = self.plan;
@@ -328,6 +356,81 @@ impl<'a> Context<'a> {
             .iter()
             .map(|h| h.to_string())
             .collect()
+    }
+
+    /// [`Self::most_compressed`] of the εF values, each written as in the report.
+    fn compressed_eps_f(&self) -> Vec<(String, CompressedHanger)> {
+        let plan = self.plan;
+        self.most_compressed(&plan.eps_f, |m, t, e| plan.fig11(m, t, e))
+            .into_iter()
+            .map(|(e, h)| (format!("{e:.2}"), h))
+            .collect()
+    }
+
+    /// [`Self::most_compressed`] of the numbers of hangers.
+    fn compressed_hangers(&self) -> Vec<(String, CompressedHanger)> {
+        let plan = self.plan;
+        self.most_compressed(&plan.hangers, |m, t, h| plan.fig13(m, t, h))
+            .into_iter()
+            .map(|(m, h)| (m.to_string(), h))
+            .collect()
+    }
+}
+
+/// The hanger number the compressed hangers `found` (each with its parameter value) share,
+/// if they share one.
+fn shared_number(found: &[(String, CompressedHanger)]) -> Option<usize> {
+    let first = found.first()?.1.number;
+    found
+        .iter()
+        .all(|(_, h)| h.number == first)
+        .then_some(first)
+}
+
+/// The compressed hangers `found` in words: `−253 kN with m = 19, −911 kN with m = 23` where
+/// they share a number (`with` the parameter's words before its value), else each named.
+fn compressed_in_words(found: &[(String, CompressedHanger)], with: &str) -> String {
+    let shared = shared_number(found);
+    let parts: Vec<String> = found
+        .iter()
+        .map(|(v, h)| {
+            let named = if shared.is_some() {
+                String::new()
+            } else {
+                format!("hanger {}: ", h.number)
+            };
+            format!("{named}{} kN {with}{v}", kilonewtons(h.force_n))
+        })
+        .collect();
+    parts.join(if shared.is_some() { ", " } else { "; " })
+}
+
+/// The n-th in words (the anchors' order along the span).
+fn ordinal(n: usize) -> String {
+    match n {
+        1 => "first".into(),
+        2 => "second".into(),
+        3 => "third".into(),
+        n => format!("{n}th"),
+    }
+}
+
+/// A force in kN as the report's prose writes it: whole kN, a minus sign, thousands
+/// apart (−27 310).
+fn kilonewtons(force_n: f64) -> String {
+    let whole = format!("{:.0}", (force_n / 1e3).abs());
+    let digits = whole.len();
+    let mut grouped = String::new();
+    for (i, c) in whole.chars().enumerate() {
+        if i > 0 && (digits - i) % 3 == 0 {
+            grouped.push(' ');
+        }
+        grouped.push(c);
+    }
+    if force_n < 0.0 && whole != "0" {
+        format!("−{grouped}")
+    } else {
+        grouped
     }
 }
 
@@ -1067,10 +1170,11 @@ fn parameter_table(
             .thetas
             .iter()
             .find_map(|&t| mfm(t).filter(|o| o.failed.is_none()).map(|o| o.f1_hz));
-        let failed = plan
-            .thetas
-            .iter()
-            .find_map(|&t| mfm(t).and_then(|o| o.failed.clone()));
+        let failed = plan.thetas.iter().find_map(|&t| {
+            mfm(t)
+                .filter(|o| o.failed.is_some())
+                .map(|o| o.message.clone().unwrap_or_default())
+        });
         let mut row = vec![v.clone(), f1.map_or("fail".into(), |f| format!("{f:.3}"))];
         for (_, q) in quantities {
             for m in PARAM_MODELS {
@@ -1123,21 +1227,31 @@ fn figs11_12(c: &Context) -> Vec<Block> {
         ],
     ));
     let failed = c.failed_eps_f();
+    let compressed = c.compressed_eps_f();
     let finding = if failed.is_empty() {
         String::new()
     } else {
+        // The hangers of the typed failures: "hanger 1: −27 310 kN" for one value.
+        let hangers = match compressed.as_slice() {
+            [] => String::new(),
+            [(_, h)] => format!(" (hanger {}: {} kN)", h.number, kilonewtons(h.force_n)),
+            more => format!(" ({})", compressed_in_words(more, "at εF = ")),
+        };
+        let which = if shared_number(&compressed) == Some(1) {
+            "the end hangers"
+        } else {
+            "hangers"
+        };
         format!(
             " **εF = {} has no stable dead-load state with the spec's sections (finding)**: the whole-load Newton of the \
              zero configuration fails there (the post-tensioning Jacobian is nearly singular at the trial \
-             stresses: smallest singular value 1.1e-14 m/Pa against 2.3e-10, so its first step asks for \
-             1.5 TPa); load stepping reaches the zero configuration, but holding every anchor at zero \
-             (eq. 1-2) then needs the end hangers in compression (hanger 1: −27 310 kN). The \
-             post-tensioning the method needs grows without bound as εF falls toward 0.05 (hanger 1: \
-             2.7 GPa at εF = 0.10, 9.0 GPa at 0.06, 18.4 GPa at 0.055, −34 GPa at 0.05, past the pole), \
-             and hanger 2 is in compression already from εF = 0.07 (−226 kN; −1 092 kN at 0.06). A cable \
-             cannot carry compression, and a compressed hanger makes K_T0 indefinite, so such a variant \
-             is refused as unstable, with the hangers named (the `fail` row).",
-            and_list(&failed)
+             stresses); load stepping reaches the zero configuration, but holding every anchor at zero \
+             (eq. 1-2) then needs {which} in compression{hangers}. The post-tensioning the method needs \
+             grows without bound as εF falls toward {}. A cable cannot carry compression, and a \
+             compressed hanger makes K_T0 indefinite, so such a variant is refused as unstable, with the \
+             hangers named (the `fail` row).",
+            and_list(&failed),
+            failed.last().map_or("", String::as_str)
         )
     };
     blocks.push(Block::text(format!(
@@ -1179,15 +1293,28 @@ fn figs13_14(c: &Context) -> Vec<Block> {
     ));
     let bad_m = c.failed_hangers();
     if !bad_m.is_empty() {
+        // The hangers of the typed failures: "hanger 2 in compression (−253 kN with m = 19, …)".
+        let compressed = c.compressed_hangers();
+        let (hangers, anchor) = match shared_number(&compressed) {
+            Some(n) => (
+                format!("hanger {n}"),
+                format!("the {} anchor's", ordinal(n)),
+            ),
+            None => ("hangers".to_string(), "an anchor's".to_string()),
+        };
+        let forces = if compressed.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", compressed_in_words(&compressed, "with m = "))
+        };
         blocks.push(Block::text(format!(
             "**m = {} with εF = 0.15, εA = 1.5 have no stable dead-load state (finding)**: holding every \
-             anchor at zero (eq. 1-2) puts hanger 2 in compression (−253 kN with m = 19, −911 kN with \
-             m = 23): the rigid knuckle passes the ribs' end moment into the girder, whose first panels \
-             get shorter as m grows, until the second anchor's share turns negative. The compressed \
-             hanger's chain of cable elements gives K_T0 negative eigenvalues (ω² = −6 930 (rad/s)² \
-             with m = 19, −41 567 with m = 23, its highest string mode), which is why every passage, \
-             even the moving force, grew without bound within 15-25 steps before these variants were \
-             refused when built (the `fail` rows, with the hangers named).",
+             anchor at zero (eq. 1-2) puts {hangers} in compression{forces}: the rigid knuckle passes the \
+             ribs' end moment into the girder, whose first panels get shorter as m grows, until {anchor} \
+             share turns negative. The compressed hanger's chain of cable elements gives K_T0 negative \
+             eigenvalues (its highest string mode), which is why every passage, even the moving force, \
+             grew without bound before these variants were refused when built (the `fail` rows, with \
+             the hangers named).",
             bad_m.join(", ")
         )));
     }
