@@ -1,6 +1,7 @@
 //! The code check tab: an envelope of code trains over a speed range
 //! (`tiedarch::analyses::envelope::run`, the same as `tiedarch envelope`), run in the
-//! background on its own thread (rayon inside) while the passage keeps playing, then drawn
+//! background as a job of the solver worker ([`super::envelope_job`]: its own thread, rayon
+//! inside) while the passage keeps playing, then drawn
 //! with the code's limits and factors: the deck-acceleration envelope over the limit bands,
 //! the DAF envelopes with each member's Φ2, the resonance and cancellation speeds on the
 //! speed axis, and the verdict (which check governs, at which speed).
