@@ -2,8 +2,10 @@
 //! bridge parameters, the speed and the mass model; the 3D view; live plots. The solver
 //! runs on its own thread ([`solver`]); the UI only reads its snapshots and sends commands.
 
+pub mod append_only;
 pub mod code_check;
 pub mod curves;
+pub mod envelope_job;
 pub mod fonts;
 pub mod load_choice;
 pub mod model_choice;
@@ -557,6 +559,7 @@ impl eframe::App for TiedArchApp {
         });
         #[cfg(target_arch = "wasm32")]
         web::frame_ui(ui, self, &snap);
+        self.code_check.send(&mut self.solver);
         let busy = matches!(
             snap.status,
             solver::RunStatus::Playing | solver::RunStatus::Building

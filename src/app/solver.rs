@@ -17,7 +17,9 @@
 //! run. Beside it, the DAF-versus-ϑ curves of the four mass models are computed in the
 //! background ([`super::curves`]) whenever the bridge or the load changes.
 
+use super::append_only::{Column, ColumnWriter};
 use super::curves::{self, Curves};
+use super::envelope_job::{EnvelopeInputs, EnvelopeJob, EnvelopeJobs, JobId};
 use super::load_choice::LoadChoice;
 use crate::analyses::bridge_code;
 use crate::analyses::dynamic_amplification::{self, Dafs};
@@ -109,6 +111,16 @@ pub enum Command {
     /// Run the other mass models beside the chosen one at the same speed, in lockstep (the
     /// teaching comparison); restarts from the dead-load state.
     Compare(bool),
+    /// Start the code check's envelope `job` with `inputs` on the current bridge (in place
+    /// of a running one, cancelled); it is tagged with that bridge's generation now.
+    StartEnvelope {
+        /// The job's id (the UI's, upwards).
+        job: JobId,
+        /// What to run.
+        inputs: EnvelopeInputs,
+    },
+    /// Ask the envelope `job` to stop, where it still runs.
+    CancelEnvelope(JobId),
     /// Stop the thread.
     Shutdown,
 }
@@ -135,23 +147,72 @@ pub enum RunStatus {
     Rejected(String),
 }
 
-/// Time series of a run, one entry per step.
+/// Time series of a run, one entry per step, as published: prefixes of the recording's
+/// append-only columns ([`HistoryWriter`]), shared, not copied.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct History {
     /// Time, s.
-    pub t: Vec<f64>,
+    pub t: Column,
     /// Strip front X1, m.
-    pub front: Vec<f64>,
+    pub front: Column,
     /// Girder U3 at 0.5 L, m (relative to the dead state).
-    pub girder_u3_050: Vec<f64>,
+    pub girder_u3_050: Column,
     /// Girder U3 at 0.75 L, m.
-    pub girder_u3_075: Vec<f64>,
+    pub girder_u3_075: Column,
     /// Girder vertical acceleration at 0.5 L, m/s².
-    pub girder_acc_050: Vec<f64>,
+    pub girder_acc_050: Column,
     /// Girder vertical acceleration at 0.75 L, m/s².
-    pub girder_acc_075: Vec<f64>,
+    pub girder_acc_075: Column,
     /// Crown U3 (mean of the ribs), m.
-    pub crown_u3: Vec<f64>,
+    pub crown_u3: Column,
+}
+
+/// The recording side of a [`History`]: a column writer per series, appended to at every
+/// step; a publication ([`Self::published`]) costs a pointer per column.
+#[derive(Default)]
+struct HistoryWriter {
+    t: ColumnWriter,
+    front: ColumnWriter,
+    girder_u3_050: ColumnWriter,
+    girder_u3_075: ColumnWriter,
+    girder_acc_050: ColumnWriter,
+    girder_acc_075: ColumnWriter,
+    crown_u3: ColumnWriter,
+}
+
+impl HistoryWriter {
+    /// The recording of `samples`.
+    fn of(samples: &[Sample]) -> Self {
+        let mut h = Self::default();
+        for s in samples {
+            h.push(s);
+        }
+        h
+    }
+
+    /// Appends a sample's recorded scalars.
+    fn push(&mut self, s: &Sample) {
+        self.t.push(s.time);
+        self.front.push(s.front);
+        self.girder_u3_050.push(s.girder_u3_050);
+        self.girder_u3_075.push(s.girder_u3_075);
+        self.girder_acc_050.push(s.girder_a3_050);
+        self.girder_acc_075.push(s.girder_a3_075);
+        self.crown_u3.push(s.arch_u3_crown);
+    }
+
+    /// The history so far, shared.
+    fn published(&self) -> History {
+        History {
+            t: self.t.column(),
+            front: self.front.column(),
+            girder_u3_050: self.girder_u3_050.column(),
+            girder_u3_075: self.girder_u3_075.column(),
+            girder_acc_050: self.girder_acc_050.column(),
+            girder_acc_075: self.girder_acc_075.column(),
+            crown_u3: self.crown_u3.column(),
+        }
+    }
 }
 
 /// One mass model of the side-by-side comparison, as published.
@@ -321,6 +382,8 @@ pub struct Snapshot {
     pub comparing: bool,
     /// The other models' passages at the same speed (empty unless comparing).
     pub comparison: Arc<Vec<ComparisonTrack>>,
+    /// The code check's envelope jobs.
+    pub envelope: EnvelopeJobs,
 }
 
 impl Snapshot {
@@ -390,6 +453,7 @@ impl Snapshot {
             inertial: Arc::new(Vec::new()),
             comparing: false,
             comparison: Arc::new(Vec::new()),
+            envelope: EnvelopeJobs::default(),
         }
     }
 }
@@ -713,17 +777,17 @@ impl Drop for SolverHandle {
     }
 }
 
-/// A passage of the load over the bridge on the chosen integration, advanced one step at
-/// a time and recorded at every step, with its quasi-static reference computed once at the
-/// start.
-struct Passage {
+/// The passage the app plays live (beside `analyses::passage`, which runs a passage to its
+/// end): the load over the bridge on the chosen integration, advanced one step at a time
+/// and recorded at every step, with its quasi-static reference computed once at the start.
+struct LivePassage {
     bridge: Arc<PrestressedBridge>,
     stepper: Box<dyn Stepper + Send>,
     speed: f64,
     strip_length: f64,
     coach_length: Option<f64>,
     train: Option<Arc<Train>>,
-    history: History,
+    history: HistoryWriter,
     /// The reference's samples (the run's DAFs at its end) and as a history (the plots).
     reference_samples: Vec<Sample>,
     reference: Arc<History>,
@@ -731,25 +795,7 @@ struct Passage {
     hanger_ref_max: Vec<f64>,
 }
 
-fn history_of(samples: &[Sample]) -> History {
-    let mut h = History::default();
-    for s in samples {
-        push_sample(&mut h, s);
-    }
-    h
-}
-
-fn push_sample(h: &mut History, s: &Sample) {
-    h.t.push(s.time);
-    h.front.push(s.front);
-    h.girder_u3_050.push(s.girder_u3_050);
-    h.girder_u3_075.push(s.girder_u3_075);
-    h.girder_acc_050.push(s.girder_a3_050);
-    h.girder_acc_075.push(s.girder_a3_075);
-    h.crown_u3.push(s.arch_u3_crown);
-}
-
-impl Passage {
+impl LivePassage {
     fn new(
         bridge: Arc<PrestressedBridge>,
         facts: &ModalFacts,
@@ -794,11 +840,11 @@ impl Passage {
                 *m = m.max((n - d).abs());
             }
         }
-        let history = history_of(&record.history);
+        let history = HistoryWriter::of(&record.history);
         Ok(Self {
             hanger_dn_max: vec![0.0; dead.len()],
             hanger_ref_max,
-            reference: Arc::new(history_of(&reference)),
+            reference: Arc::new(HistoryWriter::of(&reference).published()),
             reference_samples: reference,
             history,
             speed,
@@ -842,7 +888,7 @@ impl Passage {
             StepOutcome::Finished => Ok(false),
             StepOutcome::Advanced { .. } => {
                 if let Some(s) = self.stepper.progress().record.history.last() {
-                    push_sample(&mut self.history, s);
+                    self.history.push(s);
                     let dead = &self.bridge.dead.hanger_forces;
                     for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
                         let dn = (n - d).abs();
@@ -907,7 +953,7 @@ impl Passage {
 /// A passage of another mass model beside the chosen one (the teaching comparison).
 struct Companion {
     model: MassModel,
-    passage: Passage,
+    passage: LivePassage,
     diverged: Option<(f64, String)>,
 }
 
@@ -929,7 +975,7 @@ impl Companion {
                     terms: model.terms(),
                     ..settings.clone()
                 };
-                Passage::new(Arc::clone(bridge), facts, &s)
+                LivePassage::new(Arc::clone(bridge), facts, &s)
                     .ok()
                     .map(|passage| Self {
                         model,
@@ -954,7 +1000,7 @@ impl Companion {
         ComparisonTrack {
             model: self.model,
             displacement: Arc::new(self.passage.stepper.state().displacement),
-            history: Arc::new(self.passage.history.clone()),
+            history: Arc::new(self.passage.history.published()),
             diverged: self.diverged.clone(),
         }
     }
@@ -979,7 +1025,7 @@ struct Worker {
     snapshot: Snapshot,
     settings: RunSettings,
     scenario: Option<Scenario>,
-    run: Option<Passage>,
+    run: Option<LivePassage>,
     companions: Vec<Companion>,
     compare: bool,
     facts: Option<Arc<ModalFacts>>,
@@ -1001,6 +1047,8 @@ struct Worker {
     sim_debt: f64,
     /// Where the last round went.
     times: RoundTimes,
+    /// The code check's envelope while it runs.
+    envelope: Option<EnvelopeJob>,
 }
 
 impl Worker {
@@ -1032,6 +1080,7 @@ impl Worker {
             clock: Instant::now(),
             sim_debt: 0.0,
             times: RoundTimes::default(),
+            envelope: None,
         }
     }
 
@@ -1125,7 +1174,7 @@ impl Worker {
         } else {
             Vec::new()
         };
-        match Passage::new(bridge, facts, &self.settings) {
+        match LivePassage::new(bridge, facts, &self.settings) {
             Ok(run) => {
                 self.snapshot.engine =
                     engine(self.settings.integration, run.stepper.progress().modes);
@@ -1187,7 +1236,7 @@ impl Worker {
                 self.restart();
             }
             Command::Play => {
-                if self.run.as_ref().is_some_and(Passage::finished) {
+                if self.run.as_ref().is_some_and(LivePassage::finished) {
                     self.restart();
                 }
                 self.playing = self.run.is_some();
@@ -1215,9 +1264,56 @@ impl Worker {
                     self.playing = keep && self.run.is_some();
                 }
             }
+            Command::StartEnvelope { job, inputs } => self.start_envelope(job, &inputs),
+            Command::CancelEnvelope(job) => {
+                if let Some(running) = self.envelope.as_ref().filter(|e| e.id() == job) {
+                    running.cancel();
+                }
+            }
             Command::Shutdown => return false,
         }
         true
+    }
+
+    /// Starts the envelope `job` on the current bridge, tagged with its generation, in
+    /// place of a running one (dropped, so cancelled); a refusal is published at once.
+    fn start_envelope(&mut self, job: JobId, inputs: &EnvelopeInputs) {
+        self.envelope = None;
+        let jobs = &mut self.snapshot.envelope;
+        jobs.taken = Some(job);
+        jobs.running = None;
+        let generation = self.snapshot.bridge_generation;
+        let started = match (&self.snapshot.bridge, &self.facts) {
+            (Some(bridge), Some(facts)) => {
+                EnvelopeJob::start(job, inputs, bridge, facts, generation)
+            }
+            _ => Err("the bridge is still being built".into()),
+        };
+        match started {
+            Ok(running) => {
+                jobs.error = None;
+                jobs.running = Some(running.progress());
+                self.envelope = Some(running);
+            }
+            Err(e) => jobs.error = Some((generation, e)),
+        }
+    }
+
+    /// Takes the envelope's progress and, once it has ended, its outcome; true where
+    /// either changed.
+    fn poll_envelope(&mut self) -> bool {
+        let Some(job) = &self.envelope else {
+            return false;
+        };
+        let jobs = &mut self.snapshot.envelope;
+        if job.take_outcome(jobs) {
+            self.envelope = None;
+            return true;
+        }
+        let progress = Some(job.progress());
+        let changed = jobs.running != progress;
+        jobs.running = progress;
+        changed
     }
 
     /// Whether the curves are still being computed.
@@ -1265,7 +1361,7 @@ impl Worker {
             let now = Instant::now();
             self.sim_debt += now.duration_since(self.clock).as_secs_f64() * self.rate;
             self.clock = now;
-            let dt = self.run.as_ref().map_or(1.0, Passage::dt);
+            let dt = self.run.as_ref().map_or(1.0, LivePassage::dt);
             let mut n = 0;
             while self.sim_debt >= dt && started.elapsed() < budget.time && n < budget.max_steps {
                 self.advance(1);
@@ -1294,6 +1390,7 @@ impl Worker {
             }
             self.times.curves = ms(curving.elapsed());
         }
+        changed |= self.poll_envelope();
         Some(changed)
     }
 
@@ -1308,7 +1405,11 @@ impl Worker {
                     mpsc::TryRecvError::Disconnected => RecvTimeoutError::Disconnected,
                 })
             } else {
-                let wait = if self.curves_running() { 5 } else { 100 };
+                let wait = if self.curves_running() || self.envelope.is_some() {
+                    5
+                } else {
+                    100
+                };
                 rx.recv_timeout(Duration::from_millis(wait))
             };
             let commands: Vec<Command> = match first {
@@ -1436,7 +1537,7 @@ impl Worker {
             s.train = run.train.clone();
             s.inertial = Arc::new(run.inertial_forces(&state));
             s.displacement = Arc::new(state.displacement);
-            s.history = Arc::new(run.history.clone());
+            s.history = Arc::new(run.history.published());
             s.reference = Arc::clone(&run.reference);
             // Four FFTs of the whole record, here rather than in every frame of the UI: at
             // every publication while paused, every ACCELERATION_VIEW_INTERVAL_S while
@@ -1653,5 +1754,118 @@ mod tests {
                 .iter()
                 .all(|l| l.split(',').count() == 10 && !l.ends_with(','))
         );
+    }
+
+    /// The in-frame worker's bridge-building pumps, then `commands` and one more round.
+    fn pumped(h: &mut SolverHandle, commands: impl IntoIterator<Item = Command>) -> Arc<Snapshot> {
+        for c in commands {
+            h.send(c);
+        }
+        h.pump();
+        h.latest()
+    }
+
+    /// An LM71 envelope at one speed (two passages with its static one).
+    fn one_speed(job: u64) -> Command {
+        Command::StartEnvelope {
+            job: JobId(job),
+            inputs: EnvelopeInputs {
+                trains: super::super::envelope_job::TrainSet::Lm71,
+                from_kmh: 200.0,
+                to_kmh: 200.0,
+                ..EnvelopeInputs::default()
+            },
+        }
+    }
+
+    /// Rounds until the envelope job has ended.
+    fn until_ended(h: &mut SolverHandle, job: u64) -> Arc<Snapshot> {
+        let started = Instant::now();
+        loop {
+            let s = pumped(h, []);
+            if !s.envelope.pending(JobId(job)) || started.elapsed().as_secs() > 600 {
+                return s;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    fn rebuild() -> Command {
+        Command::SetParameter {
+            key: "beam.elements".into(),
+            value: "12".into(),
+        }
+    }
+
+    #[test]
+    fn an_envelope_of_an_older_bridge_is_never_shown_as_the_current_ones() {
+        // The envelope ends after the bridge was rebuilt: it is tagged with the first
+        // bridge's generation, taken when the job started.
+        let mut h = in_frame(Budget::FRAME);
+        h.pump();
+        let first = pumped(&mut h, []).bridge_generation;
+        let s = pumped(&mut h, [one_speed(1)]);
+        assert!(s.envelope.pending(JobId(1)), "{:?}", s.envelope.error);
+        let s = pumped(&mut h, [rebuild()]);
+        assert!(s.bridge_generation > first);
+        let s = until_ended(&mut h, 1);
+        let finished = s.envelope.finished.as_ref().expect("an envelope");
+        assert_eq!(finished.generation, first);
+        assert_ne!(s.bridge_generation, first);
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope that failed or
+    /// was cancelled on a bridge since rebuilt showed its error under the new bridge.
+    #[test]
+    fn issue14_an_envelope_error_of_an_older_bridge_was_shown_as_the_current_ones() {
+        let mut h = in_frame(Budget::FRAME);
+        h.pump();
+        let first = pumped(&mut h, []).bridge_generation;
+        pumped(&mut h, [one_speed(1), Command::CancelEnvelope(JobId(1))]);
+        let s = until_ended(&mut h, 1);
+        let error = s.envelope.error.clone().expect("an error");
+        assert!(
+            error.0 == first && error.1.starts_with("cancelled"),
+            "{error:?}"
+        );
+        let s = pumped(&mut h, [rebuild()]);
+        assert_ne!(s.bridge_generation, first);
+        assert_eq!(
+            s.envelope.error.as_ref().map(|e| e.0),
+            Some(first),
+            "the error stays the first bridge's"
+        );
+    }
+
+    /// Found adding the code check to the worker fuzz (issue 14): an envelope started while
+    /// one ran replaced it without cancelling it, and its thread ran on to the end.
+    #[test]
+    fn issue14_a_restarted_envelope_left_the_older_one_running() {
+        let shared = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
+        let mut worker = Worker::new(
+            shared,
+            Box::new(|| {}),
+            RunSettings::default(),
+            CurveDriver::Off,
+        );
+        worker.load(Scenario::load("beam", &[]).expect("beam"));
+        worker.handle(one_speed(1));
+        let first = worker.envelope.as_ref().expect("started").cancel_flag();
+        worker.handle(one_speed(2));
+        assert!(
+            first.load(std::sync::atomic::Ordering::Relaxed),
+            "the first run goes on"
+        );
+        assert_eq!(
+            worker.envelope.as_ref().map(EnvelopeJob::id),
+            Some(JobId(2))
+        );
+        let started = Instant::now();
+        while worker.envelope.is_some() && started.elapsed().as_secs() < 600 {
+            std::thread::sleep(Duration::from_millis(20));
+            worker.poll_envelope();
+        }
+        let finished = worker.snapshot.envelope.finished.as_ref();
+        assert!(finished.is_some(), "{:?}", worker.snapshot.envelope.error);
     }
 }
