@@ -127,15 +127,13 @@ fn default_mesh_is_converged() {
         (modes, static_live::report(&mut bridge).unwrap())
     };
     let (coarse_modes, coarse) = run(&[]);
-    let doubled: Vec<String> = [
-        "girder_per_panel=16",
-        "arch_per_panel=16",
-        "hanger_elements=16",
-        "strut_elements=2",
-    ]
-    .iter()
-    .map(|s| format!("mesh.{s}"))
-    .collect();
+    let m = Scenario::load("paper-300", &[]).unwrap().mesh;
+    let doubled = [
+        format!("mesh.girder_per_panel={}", 2 * m.girder_per_panel),
+        format!("mesh.arch_per_panel={}", 2 * m.arch_per_panel),
+        format!("mesh.hanger_elements={}", 2 * m.hanger_elements),
+        format!("mesh.strut_elements={}", 2 * m.strut_elements),
+    ];
     let (fine_modes, fine) = run(&doubled);
     for (a, b) in coarse_modes.iter().zip(&fine_modes) {
         assert!(
@@ -167,5 +165,32 @@ fn default_mesh_is_converged() {
             (a - b).abs() < 0.005 * largest,
             "hanger force {a} against {b}"
         );
+    }
+}
+
+#[test]
+fn the_finest_rib_mesh_reaches_its_zero_configuration() {
+    // 64 rib elements per panel (the key's limit, 13 289 equations): the static Newton's
+    // out-of-balance force stalls on the rounding of the internal forces at about 6e-9 of
+    // the load, above its 1e-9 tolerance, and the zero configuration used to fail. It now
+    // ends within the rounding (static_newton::ROUNDING) with the anchors closed, and the
+    // hanger forces are those of the default mesh within the mesh's own convergence.
+    let default = PrestressedBridge::new(&Scenario::load("paper-300", &[]).unwrap()).unwrap();
+    let finest = Scenario::load("paper-300", &["mesh.arch_per_panel=64".into()]).unwrap();
+    let finest = PrestressedBridge::new(&finest).unwrap();
+    assert_eq!(finest.model.n_equations, 13_289);
+    assert!(finest.dead.max_anchor_residual < 1e-5);
+    let largest = default
+        .dead
+        .hanger_forces
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(*x));
+    for (a, b) in default
+        .dead
+        .hanger_forces
+        .iter()
+        .zip(&finest.dead.hanger_forces)
+    {
+        assert!((a - b).abs() < 0.005 * largest, "{a} against {b}");
     }
 }
