@@ -180,14 +180,11 @@ fn every_daf(d: &Dafs) -> Vec<(&'static str, Option<f64>)> {
 fn every_dafs_converges_in_mesh_where_the_strip_is_short_and_fast() {
     // Issue 17's cases (MFM, linearised, ρ∞ = 0.8, 5.43 s of free vibration): L_p/L = 0.25
     // at ϑ = 1.14 and 2.28, L_p/L = 1 at ϑ = 0.38. Doubling every element count (the time
-    // step follows the girder element) changes every DAF, the force DAFs included, by less
-    // than 0.5 % (measured ≤ 0.41 %), but one, printed: the largest per-hanger DAF on the
-    // total force moves by up to 0.75 % (ϑ = 1.14). It sits at hanger 14, whose dead force
-    // (245 kN against ~1100 kN for the inner hangers) converges only as the square of the
-    // rib element (the ribs are chords of the parabola: 244.9, 249.3, 250.5 kN at 8, 16, 32
-    // rib elements per panel), and the per-hanger measure amplifies it (REPORT, Fig. 9);
-    // the same hanger's DAF on the increment converges. The whole model: the reduced
-    // model's own cut-off error moves with the mesh's modes (rib M2 +0.6 % at ϑ = 2.28).
+    // step follows the girder element) changes every DAF, the force DAFs and both hanger
+    // measures included, by less than 0.5 %. The closest is the largest per-hanger DAF on
+    // the total force at ϑ = 1.14, at hanger 14: its dead force is small (~250 kN against
+    // ~1100 kN inside) and converges as the square of the rib element (the chords' sagitta
+    // under the rib's thrust; 8 rib elements per panel moved it by -0.75 %, hence 16).
     use rayon::prelude::*;
     let common = ["run.rho_inf=0.8", "run.free_vibration_s=5.43"].map(String::from);
     let base = Variant::new("paper-300", &common).unwrap();
@@ -229,7 +226,7 @@ fn every_dafs_converges_in_mesh_where_the_strip_is_short_and_fast() {
                 "L_p/L {lp} ϑ {theta} {name}: {a:.4} → {b:.4} ({:+.3} %)",
                 100.0 * change
             );
-            if name != "hanger N per hanger" && change.abs() >= 5e-3 {
+            if change.abs() >= 5e-3 {
                 failures.push(format!("L_p/L {lp} ϑ {theta} {name}: {a} → {b}"));
             }
         }

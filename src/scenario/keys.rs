@@ -451,7 +451,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: KeyKind::Int { min: 1, max: 64 },
         unit: "-",
         meaning: "arch rib elements per hanger panel (equal steps in X1)",
-        default: "8",
+        default: "16",
     },
     KeySpec {
         key: "mesh.hanger_elements",

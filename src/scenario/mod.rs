@@ -344,7 +344,7 @@ impl Default for Mesh {
     fn default() -> Self {
         Self {
             girder_per_panel: 4,
-            arch_per_panel: 8,
+            arch_per_panel: 16,
             hanger_elements: 8,
             strut_elements: 1,
         }
