@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 /// Bump when a change of the code changes results (part of every cache key, with the
 /// crate version).
-pub const CACHE_SCHEMA: u32 = 6;
+pub const CACHE_SCHEMA: u32 = 7;
 
 pub use crate::solvers::transient::Integration;
 
