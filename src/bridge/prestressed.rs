@@ -10,7 +10,7 @@ use crate::numerics::linear::LinearSolver;
 use crate::scenario::derived::TiedArchProperties;
 use crate::scenario::{Scenario, StructureKind};
 
-/// The most equations a model may have: 20 times paper-300's default mesh (2537). Its dead
+/// The most equations a model may have: 12 times paper-300's default mesh (4073). Its dead
 /// state and modes take 0.3 s at 5 000 equations (release, 2-core machine) and more than two
 /// minutes at the key table's largest counts (99 hangers, 64 girder, 64 rib and 64 strut
 /// elements per panel, 128 per hanger), so larger meshes are refused before anything is solved.
@@ -80,7 +80,7 @@ impl PrestressedBridge {
                 keys,
                 format!("a model of {} equations", model.n_equations),
                 format!(
-                    "counts giving at most {MAX_EQUATIONS} equations (paper-300's default mesh has 2537)"
+                    "counts giving at most {MAX_EQUATIONS} equations (paper-300's default mesh has 4073)"
                 ),
             )
             .into());
