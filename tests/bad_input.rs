@@ -229,7 +229,7 @@ fn issue14_a_passage_of_millions_of_steps_ran_for_hours() {
     let limit = "run.max_steps = 50000";
     rejects(
         &words("run --model nsa --theta 0.38 --set run.dt=1e-6"),
-        &["`run.dt`", "1e-6 s", limit, "8.1171e6 steps"],
+        &["`run.dt`", "1e-6 s", limit, "8.1172e6 steps"],
     );
     // Without run.dt the speed sets the count: ϑ = 1e-4 takes days at the spec's step.
     rejects(
@@ -295,15 +295,16 @@ fn issue14_sweep_models_errors_named_the_run_flag() {
 }
 
 /// Issue 14: the key table's largest counts (99 hangers of 128 cable elements) built a
-/// model of 87 425 equations whose dead state alone ran for minutes; a model of more than
-/// 50 000 equations is now refused before anything is solved, with its size.
+/// model of 87 425 equations (97 025 with 16 rib elements per panel, the default since
+/// issue 17) whose dead state alone ran for minutes; a model of more than 50 000 equations
+/// is now refused before anything is solved, with its size.
 #[test]
 fn issue14_the_largest_mesh_counts_ran_for_minutes() {
     rejects(
         &words("modal --set bridge.hangers=99 --set mesh.hanger_elements=128"),
         &[
             "mesh.hanger_elements",
-            "87425 equations",
+            "97025 equations",
             "at most 50000 equations",
         ],
     );
