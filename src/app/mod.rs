@@ -4,6 +4,7 @@
 
 pub mod code_check;
 pub mod curves;
+pub mod fills;
 pub mod fonts;
 pub mod load_choice;
 pub mod model_choice;
@@ -259,7 +260,7 @@ pub struct TiedArchApp {
 impl TiedArchApp {
     /// Builds the app: installs the wgpu pipeline and starts the solver thread.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> std::io::Result<Self> {
-        let gpu = view3d::install(cc);
+        let gpu = view3d::install(cc) && fills::install(cc);
         fonts::install_fallback(&cc.egui_ctx);
         let ctx = cc.egui_ctx.clone();
         let solver = SolverHandle::spawn(

@@ -3,6 +3,7 @@
 //! solver snapshots and never changes them.
 
 pub mod camera;
+pub mod fill;
 pub mod geometry;
 pub mod mesh;
 pub mod offscreen;

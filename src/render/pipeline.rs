@@ -10,7 +10,8 @@ use wgpu::util::DeviceExt;
 
 /// The WGSL source of the member shader.
 pub const MEMBERS_WGSL: &str = include_str!("../../shaders/members.wgsl");
-/// The WGSL source of the shader that copies the view into egui's pass.
+/// The WGSL source of the full-viewport passes into egui's pass: the view's copy and the
+/// plain fills ([`super::fill`]).
 pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");
 
 /// The depth buffer's format (WebGL2 has it).
@@ -156,6 +157,43 @@ fn members_pipeline(
     })
 }
 
+/// A pipeline of one triangle covering the viewport (`blit.wgsl`'s `vs_main`), fragment
+/// entry point `fragment`, writing `format` with `blend`, no depth, one sample.
+pub(super) fn viewport_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    fragment: &str,
+    format: wgpu::TextureFormat,
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(fragment),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some(fragment),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl MembersPipeline {
     /// Builds the pipeline for a view of colour `format` with `samples` MSAA samples (see
     /// [`sample_count`]).
@@ -260,31 +298,8 @@ impl MembersPipeline {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("blit pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline =
+            viewport_pipeline(device, &pipeline_layout, &shader, "fs_main", format, None);
         (pipeline, layout)
     }
 

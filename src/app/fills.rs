@@ -1,0 +1,198 @@
+//! The window's large opaque rectangles (the panels' backgrounds, the plots' frames) filled
+//! by [`FillPipeline`] instead of egui's shader, which costs about 73 CPU-ns a pixel on
+//! lavapipe (see [`crate::render::fill`]): an egui plugin rewrites each frame's shapes
+//! before they are tessellated. Each such rectangle becomes a plain fill of its inside
+//! (whole pixels, clear of its rounded corners, stroke and anti-aliased edge) and the
+//! rectangle itself as egui draws it, clipped to the four bands around that inside, so the
+//! pixels are the ones egui drew and egui's shader covers only the bands.
+
+use crate::render::fill::FillPipeline;
+use eframe::egui::{self, Color32, Rect, Shape, epaint};
+use eframe::egui_wgpu;
+use eframe::epaint::ClippedShape;
+
+/// The smallest inside, in physical pixels, worth a fill of its own (a button stays
+/// egui's: a paint callback breaks egui's batch of meshes).
+const MIN_FILL_PIXELS: f32 = 4096.0;
+
+/// A plain opaque fill of the paint callback's viewport.
+struct FillCallback {
+    rgb: [f32; 3],
+}
+
+impl egui_wgpu::CallbackTrait for FillCallback {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut eframe::wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        if let Some(p) = resources.get::<FillPipeline>() {
+            p.paint(pass, self.rgb);
+        }
+    }
+}
+
+/// The egui plugin that splits the large opaque rectangles of each frame's output.
+struct OpaqueFills;
+
+impl egui::Plugin for OpaqueFills {
+    fn debug_name(&self) -> &'static str {
+        "tiedarch opaque fills"
+    }
+
+    fn output_hook(&mut self, _ctx: &egui::Context, output: &mut egui::FullOutput) {
+        let shapes = std::mem::take(&mut output.shapes);
+        output.shapes = split_fills(shapes, output.pixels_per_point);
+    }
+}
+
+/// Registers the fill pipeline and the plugin; false without wgpu (egui then draws every
+/// rectangle itself).
+pub fn install(cc: &eframe::CreationContext<'_>) -> bool {
+    let Some(rs) = cc.wgpu_render_state.as_ref() else {
+        return false;
+    };
+    let pipeline = FillPipeline::new(&rs.device, rs.target_format);
+    rs.renderer.write().callback_resources.insert(pipeline);
+    cc.egui_ctx.add_plugin(OpaqueFills);
+    true
+}
+
+/// The shapes in the same order, each large opaque rectangle split (nested lists
+/// flattened, as the tessellator would walk them).
+pub fn split_fills(shapes: Vec<ClippedShape>, pixels_per_point: f32) -> Vec<ClippedShape> {
+    let mut out = Vec::with_capacity(shapes.len());
+    for s in shapes {
+        if s.transform_after_tessellation == egui::emath::TSTransform::IDENTITY {
+            push(&mut out, s.clip_rect, s.shape, pixels_per_point);
+        } else {
+            out.push(s);
+        }
+    }
+    out
+}
+
+fn push(out: &mut Vec<ClippedShape>, clip: Rect, shape: Shape, ppp: f32) {
+    match shape {
+        Shape::Vec(shapes) => {
+            for s in shapes {
+                push(out, clip, s, ppp);
+            }
+        }
+        Shape::Rect(r) => match inside(&r, clip, ppp) {
+            Some(inner) => {
+                let rgb = [r.fill.r(), r.fill.g(), r.fill.b()].map(|c| f32::from(c) / 255.0);
+                let fill = egui_wgpu::Callback::new_paint_callback(inner, FillCallback { rgb });
+                out.push(ClippedShape::new(inner, fill));
+                let (l, t, rr, b) = (inner.left(), inner.top(), inner.right(), inner.bottom());
+                let (x0, y0, x1, y1) = (clip.left(), clip.top(), clip.right(), clip.bottom());
+                for band in [
+                    Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, t)),
+                    Rect::from_min_max(egui::pos2(x0, b), egui::pos2(x1, y1)),
+                    Rect::from_min_max(egui::pos2(x0, t), egui::pos2(l, b)),
+                    Rect::from_min_max(egui::pos2(rr, t), egui::pos2(x1, b)),
+                ] {
+                    if band.is_positive() {
+                        out.push(ClippedShape::new(band, r.clone()));
+                    }
+                }
+            }
+            None => out.push(ClippedShape::new(clip, r)),
+        },
+        s => out.push(ClippedShape::new(clip, s)),
+    }
+}
+
+/// The part of `r` inside `clip` that egui paints in its plain opaque fill colour, in
+/// whole physical pixels; None for a translucent, blurred, textured or turned rectangle,
+/// or one whose inside is under [`MIN_FILL_PIXELS`].
+fn inside(r: &epaint::RectShape, clip: Rect, ppp: f32) -> Option<Rect> {
+    let plain = r.fill.a() == 255 && r.blur_width == 0.0 && r.brush.is_none() && r.angle == 0.0;
+    if !plain || r.fill == Color32::TRANSPARENT {
+        return None;
+    }
+    let stroke = match r.stroke_kind {
+        epaint::StrokeKind::Inside => r.stroke.width,
+        epaint::StrokeKind::Middle => 0.5 * r.stroke.width,
+        epaint::StrokeKind::Outside => 0.0,
+    };
+    // Corners, stroke, and a pixel and a half for egui's rounding of the edge to pixels
+    // (half a pixel) and its anti-aliased edge (half a pixel inwards).
+    let c = r.corner_radius;
+    let margin = f32::from(c.nw.max(c.ne).max(c.sw).max(c.se)) + stroke + 1.5 / ppp;
+    let inner = r.rect.shrink(margin).intersect(clip);
+    let px = Rect::from_min_max(
+        (inner.min.to_vec2() * ppp).ceil().to_pos2(),
+        (inner.max.to_vec2() * ppp).floor().to_pos2(),
+    );
+    (px.is_positive() && px.area() >= MIN_FILL_PIXELS).then(|| px / ppp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(r: Rect, radius: u8, fill: Color32) -> Shape {
+        Shape::Rect(epaint::RectShape::new(
+            r,
+            radius,
+            fill,
+            egui::Stroke::new(1.0, Color32::GRAY),
+            epaint::StrokeKind::Inside,
+        ))
+    }
+
+    #[test]
+    fn a_large_opaque_rectangle_becomes_a_fill_of_its_inside_and_itself_around_it() {
+        let r = Rect::from_min_max(egui::pos2(10.3, 20.0), egui::pos2(410.0, 220.6));
+        let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.0, 600.0));
+        let fill = Color32::from_gray(27);
+        let out = split_fills(vec![ClippedShape::new(clip, rect(r, 2, fill))], 1.0);
+        // The inside reaches the clip's right edge: no band there.
+        assert_eq!(out.len(), 4);
+        let Shape::Callback(cb) = &out[0].shape else {
+            panic!("{:?}", out[0].shape)
+        };
+        // Whole pixels, clear of the radius, the stroke and the edge; inside the clip.
+        assert_eq!(
+            cb.rect,
+            Rect::from_min_max(egui::pos2(15.0, 25.0), egui::pos2(300.0, 216.0))
+        );
+        assert_eq!(out[0].clip_rect, cb.rect);
+        // The bands tile the clip around the inside, each the rectangle as it was.
+        let area: f32 = out.iter().map(|s| s.clip_rect.area()).sum();
+        assert!((area - clip.area()).abs() < 1e-3, "{area}");
+        for s in &out[1..] {
+            assert_eq!(s.shape, rect(r, 2, fill));
+            assert!(!s.clip_rect.intersects(cb.rect.shrink(1e-3)));
+        }
+    }
+
+    #[test]
+    fn small_translucent_and_nested_shapes_stay_egui_s_in_their_order() {
+        let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(800.0, 600.0));
+        let small = rect(
+            Rect::from_min_size(egui::pos2(5.0, 5.0), egui::vec2(60.0, 20.0)),
+            2,
+            Color32::RED,
+        );
+        let translucent = rect(
+            Rect::from_min_size(egui::pos2(5.0, 50.0), egui::vec2(400.0, 300.0)),
+            0,
+            Color32::from_black_alpha(160),
+        );
+        let line = Shape::line_segment(
+            [egui::pos2(0.0, 0.0), egui::pos2(9.0, 9.0)],
+            (1.0, Color32::RED),
+        );
+        let nested = Shape::Vec(vec![
+            small.clone(),
+            Shape::Vec(vec![translucent.clone(), line.clone()]),
+        ]);
+        let out = split_fills(vec![ClippedShape::new(clip, nested)], 2.0);
+        let shapes: Vec<&Shape> = out.iter().map(|s| &s.shape).collect();
+        assert_eq!(shapes, [&small, &translucent, &line]);
+        assert!(out.iter().all(|s| s.clip_rect == clip));
+    }
+}
