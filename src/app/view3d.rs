@@ -90,8 +90,9 @@ pub fn view_ui(
         }
     }
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, super::style::VIEW_BACKGROUND);
     if gpu {
+        // The callback's image covers the rectangle (its own target, cleared to the
+        // background): no fill under it.
         let ppp = ui.ctx().pixels_per_point();
         let callback = MembersCallback {
             frame,
@@ -100,6 +101,7 @@ pub fn view_ui(
         };
         painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     } else {
+        painter.rect_filled(rect, 0.0, super::style::VIEW_BACKGROUND);
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
