@@ -141,10 +141,17 @@ pub fn prism(out: &mut Vec<MeshVertex>, section: Section, a: &End, b: &End, caps
     }
     if caps {
         let axis = (b.centre - a.centre).normalize_or(Vec3::X);
-        for (e, n) in [(a, -axis), (b, axis)] {
+        for (e, n, reversed) in [(a, -axis, true), (b, axis, false)] {
             let ring: Vec<Vec3> = faces.iter().map(|f| at(e, f[0].0)).collect();
             for k in 1..ring.len().saturating_sub(1) {
-                for p in [ring[0], ring[k], ring[k + 1]] {
+                // The ring turns anticlockwise about the axis: reversed at end a, so that
+                // both caps face outwards (the sides are anticlockwise seen from outside).
+                let fan = if reversed {
+                    [ring[0], ring[k + 1], ring[k]]
+                } else {
+                    [ring[0], ring[k], ring[k + 1]]
+                };
+                for p in fan {
                     push(p, n, e.colour);
                 }
             }
@@ -155,6 +162,38 @@ pub fn prism(out: &mut Vec<MeshVertex>, section: Section, a: &End, b: &End, caps
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every triangle is anticlockwise seen from outside (the side its normals point to),
+    /// so the view's pipeline can cull the back faces.
+    fn assert_faces_outwards(out: &[MeshVertex]) {
+        for t in out.chunks(3) {
+            let p = [0, 1, 2].map(|k| Vec3::from(t[k].position));
+            let facing = (p[1] - p[0]).cross(p[2] - p[0]);
+            let n: Vec3 = t.iter().map(|v| Vec3::from(v.normal)).sum();
+            // Degenerate triangles (a cone's tip) face nowhere.
+            assert!(facing.length() < 1e-9 || facing.dot(n) > 0.0, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn round_prisms_and_cones_face_outwards() {
+        let c = [1.0; 4];
+        let a = End::across(Vec3::ZERO, Vec3::new(1.0, 0.3, 0.2), c);
+        let b = End::across(Vec3::new(4.0, 1.2, 0.8), Vec3::new(1.0, 0.3, 0.2), c);
+        let tip = End {
+            u: Vec3::ZERO,
+            v: Vec3::ZERO,
+            ..b
+        };
+        let round = Section::Round {
+            radius: 0.5,
+            sides: 8,
+        };
+        let mut out = Vec::new();
+        prism(&mut out, round, &a, &b, true);
+        prism(&mut out, round, &a, &tip, true);
+        assert_faces_outwards(&out);
+    }
 
     #[test]
     fn a_box_prism_has_four_faces_and_two_caps_with_outward_normals() {
@@ -176,6 +215,7 @@ mod tests {
             let centre = Vec3::new(p.x.clamp(0.0, 10.0), 0.0, 0.0);
             assert!(n.dot(p - centre) >= -1e-6, "{p:?} {n:?}");
         }
+        assert_faces_outwards(&out);
         // u is across (X2), v up (X3).
         assert!((a.u - Vec3::Y).length() < 1e-6 && (a.v - Vec3::Z).length() < 1e-6);
     }

@@ -132,13 +132,17 @@ fn members_pipeline(
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format,
-                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                // The bodies are opaque: only the translucent ghost blends.
+                blend: (!depth_write).then_some(wgpu::BlendState::ALPHA_BLENDING),
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
+        // The bodies are closed and face outwards (anticlockwise): the back faces of the
+        // solid pass are hidden and culled (half the triangles rasterised); the ghost is
+        // translucent and keeps both.
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
-            cull_mode: None,
+            cull_mode: depth_write.then_some(wgpu::Face::Back),
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
