@@ -1437,11 +1437,12 @@ impl Loading {
 /// error is then below 1e-13 of the solution, round-off of the factorisation itself.
 pub const REFINED: f64 = 1e-13;
 
-/// The defect corrections [`Effective::solve`] allows on an r × r matrix: half as many as
-/// cost a factorisation (⅔ r³ flops against 4 r², a product and two triangular solves,
-/// a correction), at least two.
-fn refinements(r: usize) -> usize {
-    (r / 12).max(2)
+/// The defect corrections [`Effective::solve`] allows on an r × r matrix with `factors`:
+/// half as many as cost a factorisation (⅔ r³ flops for L U, ⅓ r³ for Cholesky, against
+/// 4 r², a product and two triangular solves, a correction), at least two.
+fn refinements(r: usize, factors: Factors) -> usize {
+    let per_factorisation = if factors == Factors::Cholesky { 24 } else { 12 };
+    (r / per_factorisation).max(2)
 }
 
 /// How [`Effective::lu`] holds its factors.
@@ -1582,7 +1583,7 @@ impl Effective {
         let r = rhs.len();
         let mut x = rhs.to_vec();
         self.factored_solve(&mut x);
-        let allowed = refinements(r);
+        let allowed = refinements(r, self.factors);
         let mut previous = f64::INFINITY;
         for k in 1..=allowed {
             let mut defect = rhs.to_vec();
