@@ -21,6 +21,15 @@ pub const MODELS: [MassModel; 4] = [
 /// The models of the parameter studies (Figs. 11-14; the paper shows NSA only): MFM as
 /// the stable reference, the paper's NSA and the consistent NSA-C.
 pub const PARAM_MODELS: [MassModel; 3] = [MassModel::Mfm, MassModel::Nsa, MassModel::NsaC];
+/// The bridge of Figs. 13-14 (the number of hangers): the paper's εF and εA.
+pub const FIG13_EPS_F: f64 = 0.15;
+pub const FIG13_EPS_A: f64 = 1.5;
+
+/// [`FIG13_EPS_F`] and [`FIG13_EPS_A`] as the figures and the report write them.
+pub fn fig13_stiffness() -> String {
+    format!("εF = {FIG13_EPS_F}, εA = {FIG13_EPS_A}")
+}
+
 /// Fig. 6 compares NSA with MFM; NSA-C beside them.
 pub const FIG6_MODELS: [MassModel; 3] = [MassModel::Mfm, MassModel::Nsa, MassModel::NsaC];
 
@@ -126,12 +135,12 @@ impl Plan {
             .unwrap_or("-")
     }
 
-    /// A Figs. 13-14 passage (the paper's εF = 0.15, εA = 1.5).
+    /// A Figs. 13-14 passage ([`FIG13_EPS_F`], [`FIG13_EPS_A`]).
     pub fn fig13(&self, model: MassModel, theta: f64, m: u32) -> Job {
         let sets = [
             format!("bridge.hangers={m}"),
-            "bridge.eps_f=0.15".into(),
-            "bridge.eps_a=1.5".into(),
+            format!("bridge.eps_f={FIG13_EPS_F}"),
+            format!("bridge.eps_a={FIG13_EPS_A}"),
         ];
         Job::new(&with(&self.mesh, &sets), model, theta, 1.0, self.solver)
     }
@@ -778,7 +787,7 @@ fn parameter_figure(r: &Results, plan: &Plan, study: &ParameterStudy<'_>) -> Fig
                 let c = curve(r, thetas, |t| job(m, t), *value);
                 add_curve(&mut p, label.clone(), colour, Mark::nth(i), c);
             }
-            p.notes.push((*alpha_note).into());
+            p.notes.push(alpha_note.clone());
             finish(&mut p);
             panels.push(p);
         }
@@ -873,7 +882,7 @@ struct ParameterStudy<'a> {
     /// File stem.
     stem: &'a str,
     /// Figure title.
-    title: &'a str,
+    title: String,
     /// The parameter's values and their passages.
     values: Vec<ParameterValue<'a>>,
     /// (panel title, y label, value) per quantity.
@@ -881,7 +890,7 @@ struct ParameterStudy<'a> {
     /// The models, one panel column each.
     models: &'a [MassModel],
     /// A note on every panel.
-    note: &'a str,
+    note: String,
 }
 
 /// Figs. 10-14: the strip length, εF (twice) and the number of hangers.
@@ -910,29 +919,29 @@ fn parameter_studies(plan: &Plan) -> [ParameterStudy<'_>; 5] {
     [
         ParameterStudy {
             stem: "fig10_strip_length",
-            title: "Fig. 10: influence of the strip length L_p/L on Φ^U3 at X1/L = 0.75 (a) and 0.5 (b)",
+            title: "Fig. 10: influence of the strip length L_p/L on Φ^U3 at X1/L = 0.75 (a) and 0.5 (b)".into(),
             values: lp_values(),
             quantities: &[
                 ("(a) Φ^U3 at X1/L = 0.75", "DAF [-]", daf075),
                 ("(b) Φ^U3 at X1/L = 0.50", "DAF [-]", daf050),
             ],
             models: &MODELS,
-            note: "paper-300; the paper shows NSA only",
+            note: "paper-300; the paper shows NSA only".into(),
         },
         ParameterStudy {
             stem: "fig11_eps_f_displacement",
-            title: "Fig. 11: influence of εF on Φ^U3 at X1/L = 0.75 (a) and at the arch crown (b)",
+            title: "Fig. 11: influence of εF on Φ^U3 at X1/L = 0.75 (a) and at the arch crown (b)".into(),
             values: ef_values(),
             quantities: &[
                 ("(a) girder U3 at X1/L = 0.75", "DAF [-]", daf075),
                 ("(b) arch crown U3", "DAF [-]", crown),
             ],
             models: &PARAM_MODELS,
-            note: "α axis: the first εF's f1 (each εF has its own, see REPORT)",
+            note: "α axis: the first εF's f1 (each εF has its own, see REPORT)".into(),
         },
         ParameterStudy {
             stem: "fig12_eps_f_forces",
-            title: "Fig. 12: influence of εF on the largest DAF of M2 and N in the girder (a) and the arch (b)",
+            title: "Fig. 12: influence of εF on the largest DAF of M2 and N in the girder (a) and the arch (b)".into(),
             values: ef_values(),
             quantities: &[
                 ("(a) girder max M2", "DAF [-]", girder_m2),
@@ -941,11 +950,14 @@ fn parameter_studies(plan: &Plan) -> [ParameterStudy<'_>; 5] {
                 ("(b) arch max N", "DAF [-]", arch_n),
             ],
             models: &PARAM_MODELS,
-            note: "α axis: the first εF's f1",
+            note: "α axis: the first εF's f1".into(),
         },
         ParameterStudy {
             stem: "fig13_hangers_force",
-            title: "Fig. 13: influence of the number of hangers m on the largest per-hanger DAF of the hanger force (εF = 0.15, εA = 1.5)",
+            title: format!(
+                "Fig. 13: influence of the number of hangers m on the largest per-hanger DAF of the hanger force ({})",
+                fig13_stiffness()
+            ),
             values: m_values(),
             quantities: &[
                 (
@@ -960,15 +972,18 @@ fn parameter_studies(plan: &Plan) -> [ParameterStudy<'_>; 5] {
                 ),
             ],
             models: &PARAM_MODELS,
-            note: "εF = 0.15, εA = 1.5; α axis: the first m's f1",
+            note: format!("{}; α axis: the first m's f1", fig13_stiffness()),
         },
         ParameterStudy {
             stem: "fig14_hangers_moment",
-            title: "Fig. 14: influence of the number of hangers m on the largest girder M2 DAF (εF = 0.15, εA = 1.5)",
+            title: format!(
+                "Fig. 14: influence of the number of hangers m on the largest girder M2 DAF ({})",
+                fig13_stiffness()
+            ),
             values: m_values(),
             quantities: &[("girder max M2 (Φ^M2G)", "DAF [-]", girder_m2)],
             models: &PARAM_MODELS,
-            note: "εF = 0.15, εA = 1.5; α axis: the first m's f1",
+            note: format!("{}; α axis: the first m's f1", fig13_stiffness()),
         },
     ]
 }

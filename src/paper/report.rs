@@ -3,8 +3,8 @@
 
 use super::Results;
 use super::figures::{
-    MODELS, PARAM_MODELS, Plan, Value, arch_m2, arch_n, crown, daf050, daf075, girder_m2, girder_n,
-    hanger_increment, hanger_total,
+    FIG13_EPS_A, FIG13_EPS_F, MODELS, PARAM_MODELS, Plan, Value, arch_m2, arch_n, crown, daf050,
+    daf075, fig13_stiffness, girder_m2, girder_n, hanger_increment, hanger_total,
 };
 use super::plot::Figure;
 use super::{Failure, Job, Outcome};
@@ -1269,7 +1269,10 @@ fn figs13_14(c: &Context) -> Vec<Block> {
     let mut blocks = vec![
         Block::heading(
             2,
-            "Figs. 13, 14: the number of hangers m (εF = 0.15, εA = 1.5)",
+            format!(
+                "Figs. 13, 14: the number of hangers m ({})",
+                fig13_stiffness()
+            ),
         ),
         Block::image("Fig. 13", "fig13_hangers_force.png"),
         Block::image("Fig. 14", "fig14_hangers_moment.png"),
@@ -1308,14 +1311,15 @@ fn figs13_14(c: &Context) -> Vec<Block> {
             format!(" ({})", compressed_in_words(&compressed, "with m = "))
         };
         blocks.push(Block::text(format!(
-            "**m = {} with εF = 0.15, εA = 1.5 have no stable dead-load state (finding)**: holding every \
+            "**m = {} with {} have no stable dead-load state (finding)**: holding every \
              anchor at zero (eq. 1-2) puts {hangers} in compression{forces}: the rigid knuckle passes the \
              ribs' end moment into the girder, whose first panels get shorter as m grows, until {anchor} \
              share turns negative. The compressed hanger's chain of cable elements gives K_T0 negative \
              eigenvalues (its highest string mode), which is why every passage, even the moving force, \
              grew without bound before these variants were refused when built (the `fail` rows, with \
              the hangers named).",
-            bad_m.join(", ")
+            bad_m.join(", "),
+            fig13_stiffness()
         )));
     }
     blocks
@@ -1347,7 +1351,7 @@ fn not_reproduced(c: &Context) -> Vec<Block> {
     let hangers = c.failed_hangers();
     if !hangers.is_empty() {
         unstable.push(format!(
-            "with εF = 0.15 and εA = 1.5, m = {}",
+            "with εF = {FIG13_EPS_F} and εA = {FIG13_EPS_A}, m = {}",
             and_list(&hangers)
         ));
     }
