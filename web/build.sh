@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the browser visualiser into web/dist/ (any static host can serve it):
-#   cargo build --profile web --target wasm32-unknown-unknown --bin tiedarch
+#   cargo build --profile web --target wasm32-unknown-unknown --bin tiedarch, with +simd128
 #   wasm-bindgen --target web --no-typescript (exactly the version in Cargo.lock)
-#   wasm-opt -Oz (binaryen 132 from web/package-lock.json, if installed: 6.3 MB -> 5.9 MB)
+#   wasm-opt -Oz (binaryen 132 from web/package-lock.json, if installed: 6.2 MB -> 5.8 MB)
 # Nothing here downloads anything. Needs: rustup target add wasm32-unknown-unknown, and
 #   cargo install wasm-bindgen-cli --version <the Cargo.lock version>   (no --locked)
 # and, for the smaller wasm, `npm ci --prefix web` (binaryen compiled to JavaScript; about
@@ -32,7 +32,10 @@ if [ "$have" != "$want" ]; then
 fi
 
 target_dir=${CARGO_TARGET_DIR:-target}
-cargo build --profile web --target wasm32-unknown-unknown --bin tiedarch
+# wasm SIMD (simd128: every current browser has it) for pulp, and so faer, whose wasm kernels
+# are scalar without it; only the wasm32 target gets the flag, native builds are untouched.
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS:-} -C target-feature=+simd128" \
+    cargo build --profile web --target wasm32-unknown-unknown --bin tiedarch
 wasm="$target_dir/wasm32-unknown-unknown/web/tiedarch.wasm"
 
 out=web/dist
