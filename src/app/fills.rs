@@ -17,7 +17,7 @@ const MIN_FILL_PIXELS: f32 = 4096.0;
 
 /// A plain opaque fill of the paint callback's viewport.
 struct FillCallback {
-    rgb: [f32; 3],
+    fill: Color32,
 }
 
 impl egui_wgpu::CallbackTrait for FillCallback {
@@ -28,7 +28,13 @@ impl egui_wgpu::CallbackTrait for FillCallback {
         resources: &egui_wgpu::CallbackResources,
     ) {
         if let Some(p) = resources.get::<FillPipeline>() {
-            p.paint(pass, self.rgb);
+            // egui's own decoding of its sRGB colours for an sRGB target, as its shader does.
+            let [r, g, b, _] = if p.is_srgb() {
+                egui::Rgba::from(self.fill).to_array()
+            } else {
+                self.fill.to_normalized_gamma_f32()
+            };
+            p.paint(pass, [r, g, b]);
         }
     }
 }
@@ -82,8 +88,8 @@ fn push(out: &mut Vec<ClippedShape>, clip: Rect, shape: Shape, ppp: f32) {
         }
         Shape::Rect(r) => match inside(&r, clip, ppp) {
             Some(inner) => {
-                let rgb = [r.fill.r(), r.fill.g(), r.fill.b()].map(|c| f32::from(c) / 255.0);
-                let fill = egui_wgpu::Callback::new_paint_callback(inner, FillCallback { rgb });
+                let fill =
+                    egui_wgpu::Callback::new_paint_callback(inner, FillCallback { fill: r.fill });
                 out.push(ClippedShape::new(inner, fill));
                 let (l, t, rr, b) = (inner.left(), inner.top(), inner.right(), inner.bottom());
                 let (x0, y0, x1, y1) = (clip.left(), clip.top(), clip.right(), clip.bottom());

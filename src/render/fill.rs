@@ -22,16 +22,6 @@ const WRITE_CONSTANT: wgpu::BlendComponent = wgpu::BlendComponent {
     operation: wgpu::BlendOperation::Add,
 };
 
-/// An sRGB-encoded channel in [0, 1] as linear light (the sRGB transfer function, as
-/// egui's shader decodes its colours for an sRGB target).
-fn linear_from_srgb(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 impl FillPipeline {
     /// Builds the pipeline for a colour target of `format` (one sample, no depth).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
@@ -54,9 +44,16 @@ impl FillPipeline {
         }
     }
 
-    /// Fills the viewport egui set with the opaque sRGB colour `rgb` (channels in [0, 1]).
+    /// Whether its target is sRGB: it then stores linear light, and a colour given to
+    /// [`Self::paint`] is linear.
+    pub fn is_srgb(&self) -> bool {
+        self.srgb
+    }
+
+    /// Fills the viewport egui set with the opaque colour `rgb` (channels in [0, 1]) in the
+    /// target's encoding ([`Self::is_srgb`]).
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, rgb: [f32; 3]) {
-        let c = rgb.map(|c| f64::from(if self.srgb { linear_from_srgb(c) } else { c }));
+        let c = rgb.map(f64::from);
         pass.set_pipeline(&self.pipeline);
         pass.set_blend_constant(wgpu::Color {
             r: c[0],
