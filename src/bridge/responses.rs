@@ -6,7 +6,9 @@ use super::zero_configuration::ZeroConfiguration;
 use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::elements::{beam, cable};
 use crate::model::Model;
+use crate::model::symmetry::Mirror;
 use serde::Serialize;
+use std::collections::HashMap;
 
 /// One instant's responses. Displacements, accelerations, moments and beam axial forces are
 /// live parts (total minus the dead-load state); hanger forces are given both ways.
@@ -114,6 +116,40 @@ impl Probe {
         Self(merged.into_iter().map(|(e, c)| (e, share * c)).collect())
     }
 
+    /// P∘S, the functional of the reflected field x ↦ P(S x), its terms by equation.
+    fn reflected(&self, mirror: &Mirror) -> Self {
+        let mut terms: Vec<(usize, f64)> = self
+            .0
+            .iter()
+            .map(|&(e, c)| {
+                let (image, sign) = mirror.image(e);
+                (image, sign * c)
+            })
+            .collect();
+        terms.sort_by_key(|&(e, _)| e);
+        Self(terms)
+    }
+
+    /// The equations it reads, in order.
+    fn equations(&self) -> Vec<usize> {
+        self.0.iter().map(|&(e, _)| e).collect()
+    }
+
+    /// The sign s = ±1 with `self` = s · `other` term by term, to `tolerance` relative to
+    /// the largest coefficient; None where there is none.
+    fn sign_against(&self, other: &Self, tolerance: f64) -> Option<f64> {
+        let (&(_, a), &(_, b)) = (self.0.first()?, other.0.first()?);
+        let sign = if a * b < 0.0 { -1.0 } else { 1.0 };
+        let size = other.0.iter().fold(0.0_f64, |m, &(_, c)| m.max(c.abs()));
+        let same = self.0.len() == other.0.len()
+            && self
+                .0
+                .iter()
+                .zip(&other.0)
+                .all(|(&(e, a), &(f, b))| e == f && (a - sign * b).abs() <= tolerance * size);
+        same.then_some(sign)
+    }
+
     /// The functional's value at the equation vector `q`.
     pub fn read(&self, q: &[f64]) -> f64 {
         self.0.iter().map(|&(e, c)| c * q[e]).sum()
@@ -123,6 +159,64 @@ impl Probe {
     pub fn terms(&self) -> &[(usize, f64)] {
         &self.0
     }
+}
+
+/// How a functional's value on the states a bridge's mirror S fixes (S u = u) follows from
+/// a list of functionals' own values ([`mirror_readings`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reading {
+    /// The value of own functional k.
+    Own(usize),
+    /// `sign` times own functional k's: a functional P with P∘S = sign · P_k (the other
+    /// rib's or hanger's image of it), whose value is then P(u) = P(S u) = sign · P_k(u),
+    /// or with P = sign · P_k (a repeated one).
+    Image {
+        /// The own functional.
+        of: usize,
+        /// ±1.
+        sign: f64,
+    },
+    /// Zero: P∘S = −P (an out-of-plane quantity of the spine on the plane).
+    Zero,
+}
+
+/// The relative round-off to which two functionals are each other's mirror images.
+const IMAGE_TOLERANCE: f64 = 1e-10;
+
+/// For each of `probes`, how its value on the states `mirror` fixes is read
+/// ([`Reading`]), and the probes (their indices, ascending) that must be evaluated: the
+/// first of every set of mirror images. On a symmetric bridge under a centred load this
+/// is one rib and one plane of hangers of the two.
+pub fn mirror_readings(probes: &[&Probe], mirror: &Mirror) -> (Vec<Reading>, Vec<usize>) {
+    let mut own: Vec<usize> = Vec::new();
+    let mut by_equations: HashMap<Vec<usize>, Vec<usize>> = HashMap::new();
+    let readings = probes
+        .iter()
+        .enumerate()
+        .map(|(i, probe)| {
+            let image = probe.reflected(mirror);
+            if image.sign_against(probe, IMAGE_TOLERANCE) == Some(-1.0) {
+                return Reading::Zero;
+            }
+            // P = s P_k (a repeated functional, such as a linear u's slope at each Gauss
+            // point) or P∘S = s P_k: either way P(u) = s P_k(u).
+            let found = [probe, &image].into_iter().find_map(|p| {
+                by_equations.get(&p.equations())?.iter().find_map(|&k| {
+                    p.sign_against(probes[own[k]], IMAGE_TOLERANCE)
+                        .map(|sign| Reading::Image { of: k, sign })
+                })
+            });
+            found.unwrap_or_else(|| {
+                by_equations
+                    .entry(probe.equations())
+                    .or_default()
+                    .push(own.len());
+                own.push(i);
+                Reading::Own(own.len() - 1)
+            })
+        })
+        .collect();
+    (readings, own)
 }
 
 /// The Gauss points of a beam element's mean axial strain: weight, and the dead-load local
@@ -457,4 +551,63 @@ pub fn history_csv(history: &[Sample], reference: &[Sample]) -> String {
         ]
     });
     crate::csv_text::text(HISTORY_CSV_HEADER, rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use std::ops::Range;
+
+    /// On a symmetric state, every functional read through [`mirror_readings`] equals its
+    /// own value, and only one rib's and one plane of hangers' are evaluated.
+    #[test]
+    fn the_mirror_reads_both_ribs_and_planes_of_hangers_from_one() {
+        let model = Model::build(&Scenario::load("paper-300", &[]).unwrap());
+        let n = model.n_equations;
+        let probes = Probes::new(&model, &vec![0.0; n]);
+        let mirror = Mirror::of(&model).expect("paper-300 is its own mirror image");
+        let all: Vec<&Probe> = probes.displacement.iter().collect();
+        let (readings, own) = mirror_readings(&all, &mirror);
+        let mut u: Vec<f64> = (0..n).map(|i| (i as f64 * 0.731).sin()).collect();
+        mirror.symmetric_part(&mut u);
+        let values: Vec<f64> = own.iter().map(|&i| all[i].read(&u)).collect();
+        let direct: Vec<f64> = all.iter().map(|p| p.read(&u)).collect();
+        let size = direct.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (i, (reading, expected)) in readings.iter().zip(&direct).enumerate() {
+            let read = match *reading {
+                Reading::Own(k) => values[k],
+                Reading::Image { of, sign } => sign * values[of],
+                Reading::Zero => 0.0,
+            };
+            assert!(
+                (read - expected).abs() <= 1e-12 * size,
+                "functional {i} ({reading:?}): {read} against {expected}"
+            );
+        }
+        // Rib 1's rows and the second plane's hangers are images; the girder spine's
+        // lateral slopes are zero.
+        let (s, g, r) = (
+            probes.scalar_rows(),
+            probes.girder.rows(),
+            probes.ribs[0].rows(),
+        );
+        let count = |range: Range<usize>, kind: fn(&Reading) -> bool| {
+            readings[range].iter().filter(|r| kind(r)).count()
+        };
+        let image = |r: &Reading| matches!(r, Reading::Image { .. });
+        let zero = |r: &Reading| *r == Reading::Zero;
+        let own_reading = |r: &Reading| matches!(r, Reading::Own(_));
+        let (rib0, rib1, hangers) = (
+            s + g..s + g + r,
+            s + g + r..s + g + 2 * r,
+            s + g + 2 * r..all.len(),
+        );
+        assert_eq!(count(rib1.clone(), image), r);
+        assert_eq!(count(hangers.clone(), own_reading), count(hangers, image));
+        assert_eq!(count(s..s + g, zero), 3 * probes.girder.elements.len());
+        // A linear u's slope is the same at the three Gauss points.
+        assert_eq!(count(rib0, image), 2 * probes.ribs[0].elements.len());
+        assert_eq!(count(0..all.len(), own_reading), own.len());
+    }
 }

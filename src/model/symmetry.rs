@@ -79,6 +79,17 @@ impl Mirror {
             .collect()
     }
 
+    /// The image of equation `e` and its sign: (S x)[e] = sign · x[image].
+    pub fn image(&self, e: usize) -> (usize, f64) {
+        (self.image[e], self.sign[e])
+    }
+
+    /// Whether S x = x, to round-off `tolerance` relative to x's largest magnitude.
+    pub fn fixes(&self, x: &[f64], tolerance: f64) -> bool {
+        let size = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        (0..x.len()).all(|e| (self.sign[e] * x[self.image[e]] - x[e]).abs() <= tolerance * size)
+    }
+
     /// x ← (x + S x)/2: the symmetric part.
     pub fn symmetric_part(&self, x: &mut [f64]) {
         let reflected = self.reflect(x);

@@ -38,7 +38,7 @@ use super::transient::{
     TransientSettings, integrator,
 };
 use crate::bridge::prestressed::PrestressedBridge;
-use crate::bridge::responses::{Probe, Sample};
+use crate::bridge::responses::{Probe, Reading, Sample, mirror_readings};
 use crate::elements::beam;
 use crate::elements::shape::{BeamShape, Row12, gauss_01};
 use crate::error::{Error, InputError, SolverError};
@@ -232,23 +232,41 @@ struct Responses {
     static_sums: DMatrix<f64>,
     /// The acceleration functionals over the modes (rows × modes).
     acceleration_rows: DMatrix<f64>,
+    /// How each displacement functional's value is read from the rows above where a
+    /// mirror makes some of them images of others ([`mirror_readings`]), as (row, sign):
+    /// sign × that row's value, sign 0 for a zero. None: each is its own row.
+    readings: Option<Vec<(usize, f64)>>,
 }
 
 impl Responses {
     /// The matrices of displacement functionals `rows_of` and acceleration functionals
     /// `accelerations_of` on the modes `shapes`, the flexibility K_T0⁻¹ E and Ω⁻² Φᵀ E
     /// on the columns, and the running sums of the unit strip's weight there `weights`
-    /// (columns × track elements + 1).
+    /// (columns × track elements + 1); with `mirror`, which fixes the shapes and the
+    /// flexibility, only the functionals that are not another's image have rows.
     fn new(
         rows_of: &[&Probe],
         accelerations_of: &[&Probe],
-        shapes: &DMatrix<f64>,
-        flexibility: &DMatrix<f64>,
-        modal_flexibility: &DMatrix<f64>,
-        weights: &DMatrix<f64>,
+        [shapes, flexibility, modal_flexibility, weights]: [&DMatrix<f64>; 4],
+        mirror: Option<&Mirror>,
     ) -> Self {
-        let rows = probe_matrix(rows_of, shapes);
-        let static_rows = probe_matrix(rows_of, flexibility);
+        let (readings, rows_of) = match mirror {
+            Some(mirror) => {
+                let (readings, own) = mirror_readings(rows_of, mirror);
+                let gather = readings
+                    .into_iter()
+                    .map(|reading| match reading {
+                        Reading::Own(k) => (k, 1.0),
+                        Reading::Image { of, sign } => (of, sign),
+                        Reading::Zero => (0, 0.0),
+                    })
+                    .collect();
+                (Some(gather), own.iter().map(|&i| rows_of[i]).collect())
+            }
+            None => (None, rows_of.to_vec()),
+        };
+        let rows = probe_matrix(&rows_of, shapes);
+        let static_rows = probe_matrix(&rows_of, flexibility);
         let mut residual_rows = static_rows.clone();
         mul(
             view_mut(&mut residual_rows),
@@ -264,6 +282,16 @@ impl Responses {
             residual_sums,
             static_sums,
             acceleration_rows: probe_matrix(accelerations_of, shapes),
+            readings,
+        }
+    }
+
+    /// The values of every displacement functional at one step, appended to `out`, from
+    /// those of the rows `own`.
+    fn extend_read(&self, out: &mut Vec<f64>, own: &[f64]) {
+        match &self.readings {
+            Some(readings) => out.extend(readings.iter().map(|&(row, sign)| sign * own[row])),
+            None => out.extend_from_slice(own),
         }
     }
 
@@ -276,21 +304,26 @@ impl Responses {
         weight_columns: usize,
         coordinates: &[f64],
         forces: &[ColumnForce],
-        dense: Vec<f64>,
+        dense: &[f64],
         accelerations: &[f64],
-    ) -> (Vec<f64>, Vec<f64>) {
+        out: &mut Recovered,
+    ) {
         let k = forces.len();
-        let mut values = product(&self.rows, coordinates, k);
+        product(&self.rows, coordinates, k, &mut out.values);
         apply_forces(
             &self.residual_sums,
             &self.residual_rows,
             weight_columns,
             forces,
-            dense,
-            &mut values,
+            (dense, &mut out.forces),
+            &mut out.values,
         );
-        let acc = product(&self.acceleration_rows, accelerations, k);
-        (values, acc)
+        product(
+            &self.acceleration_rows,
+            accelerations,
+            k,
+            &mut out.accelerations,
+        );
     }
 
     /// The quasi-static displacement functionals' values of the column forces `forces`
@@ -302,7 +335,7 @@ impl Responses {
             &self.static_rows,
             weight_columns,
             forces,
-            Vec::new(),
+            (&[], &mut Vec::new()),
             &mut values,
         );
         values
@@ -322,17 +355,28 @@ fn view_mut(m: &mut DMatrix<f64>) -> MatMut<'_, f64> {
     MatMut::from_column_major_slice_mut(m.as_mut_slice(), r, c)
 }
 
-/// `matrix` X for X the column-major `x` of `k` columns.
-fn product(matrix: &DMatrix<f64>, x: &[f64], k: usize) -> Vec<f64> {
+/// `matrix` X into `out` (resized), for X the column-major `x` of `k` columns.
+fn product(matrix: &DMatrix<f64>, x: &[f64], k: usize, out: &mut Vec<f64>) {
     let (rows, r) = matrix.shape();
-    let mut out = vec![0.0; rows * k];
+    out.resize(rows * k, 0.0);
     mul(
-        MatMut::from_column_major_slice_mut(&mut out, rows, k),
+        MatMut::from_column_major_slice_mut(out, rows, k),
         Accum::Replace,
         view(matrix),
         MatRef::from_column_major_slice(x, r, k),
     );
-    out
+}
+
+/// The values [`Responses::block`] recovers, kept from block to block so that a
+/// recording allocates nothing after its first block.
+#[derive(Debug, Default)]
+struct Recovered {
+    /// The displacement functionals' rows (rows × steps).
+    values: Vec<f64>,
+    /// The accelerations (rows × steps).
+    accelerations: Vec<f64>,
+    /// The column forces of [`apply_forces`]'s product (columns × steps).
+    forces: Vec<f64>,
 }
 
 /// The rows of probes as a dense matrix over the columns of `x` (equations × k): P X.
@@ -569,9 +613,18 @@ impl ReducedModel {
             sums.weight_columns[k][c]
         });
         let s = bridge.probes.scalar_rows();
+        // Where the mirror fixes every state (symmetric modes, a centred load's columns),
+        // one rib's and one plane of hangers' fields give the other's.
+        let mirror = Mirror::of(model).filter(|mirror| {
+            shapes
+                .column_iter()
+                .chain(flexibility.column_iter())
+                .all(|c| mirror.fixes(c.as_slice(), SYMMETRY_TOLERANCE))
+        });
         let [scalars, fields] = probe_responses(
             bridge,
             [&shapes, &flexibility, &modal_flexibility, &weights],
+            mirror.as_ref(),
         );
         Ok(Self {
             cutoff_hz,
@@ -911,7 +964,8 @@ impl ReducedModel {
     /// displacement functionals (the probes' alone without the `fields`), the
     /// accelerations, and the girder nodes' U3 (the growth check), from the values of
     /// [`Self::scalars`] and [`Self::fields`] (displacements and accelerations, rows ×
-    /// steps; `accelerations` and `field_accelerations` may be one zero column for all).
+    /// steps, the fields' displacements read through [`Responses::extend_read`];
+    /// `accelerations` and `field_accelerations` may be one zero column for all).
     fn each_step<E>(
         &self,
         scalars: &[f64],
@@ -940,7 +994,8 @@ impl ReducedModel {
                 Some(fields) => {
                     d.clear();
                     d.extend_from_slice(&v[..s]);
-                    d.extend_from_slice(&fields[j * f_rows..(j + 1) * f_rows]);
+                    self.fields
+                        .extend_read(&mut d, &fields[j * f_rows..(j + 1) * f_rows]);
                     a.clear();
                     a.extend_from_slice(acc);
                     a.extend_from_slice(
@@ -1012,17 +1067,11 @@ fn static_flexibility(bridge: &PrestressedBridge, columns: &[usize]) -> DMatrix<
 /// and of its fields, from the shapes, K_T0⁻¹ E, its modal part and the weights' columns.
 fn probe_responses(
     bridge: &PrestressedBridge,
-    [shapes, flexibility, modal_flexibility, weights]: [&DMatrix<f64>; 4],
+    matrices: [&DMatrix<f64>; 4],
+    mirror: Option<&Mirror>,
 ) -> [Responses; 2] {
-    let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>| {
-        Responses::new(
-            &rows_of,
-            &accelerations_of,
-            shapes,
-            flexibility,
-            modal_flexibility,
-            weights,
-        )
+    let responses = |rows_of: Vec<&Probe>, accelerations_of: Vec<&Probe>, mirror| {
+        Responses::new(&rows_of, &accelerations_of, matrices, mirror)
     };
     let probes = &bridge.probes;
     let s = probes.scalar_rows();
@@ -1031,10 +1080,12 @@ fn probe_responses(
         responses(
             probes.displacement[..s].iter().chain(node_u3).collect(),
             scalar_accelerations.iter().collect(),
+            None,
         ),
         responses(
             probes.displacement[s..].iter().collect(),
             node_u3.iter().collect(),
+            mirror,
         ),
     ]
 }
@@ -1270,13 +1321,13 @@ impl ColumnForce {
 /// `matrix` (rows × columns) applied to the column forces of a block of steps, added to
 /// `values` (rows × steps): the forces' running-sum parts column by column; their own
 /// columns, with the dense forces `dense` (columns × steps, empty for none), as one matrix
-/// product where they are many, else column by column.
+/// product (its columns gathered in `scratch`) where they are many, else column by column.
 fn apply_forces(
     sums: &DMatrix<f64>,
     matrix: &DMatrix<f64>,
     weight_columns: usize,
     forces: &[ColumnForce],
-    mut dense: Vec<f64>,
+    (dense, scratch): (&[f64], &mut Vec<f64>),
     values: &mut [f64],
 ) {
     let (rows, k) = (matrix.nrows(), forces.len());
@@ -1289,8 +1340,10 @@ fn apply_forces(
     let local: usize = forces.iter().map(|f| f.local.len()).sum();
     let product = !dense.is_empty() || 8 * local > d * k;
     if product {
-        dense.resize(d * k, 0.0);
-        for (f, column) in forces.iter().zip(dense.chunks_exact_mut(d)) {
+        scratch.clear();
+        scratch.extend_from_slice(dense);
+        scratch.resize(d * k, 0.0);
+        for (f, column) in forces.iter().zip(scratch.chunks_exact_mut(d)) {
             for &(c, x) in &f.local {
                 column[c] += x;
             }
@@ -1299,7 +1352,7 @@ fn apply_forces(
             MatMut::from_column_major_slice_mut(values, rows, k),
             Accum::Add,
             MatRef::from_column_major_slice(&matrix.as_slice()[..rows * d], rows, d),
-            MatRef::from_column_major_slice(&dense, d, k),
+            MatRef::from_column_major_slice(scratch, d, k),
         );
     }
     for (v, f) in values.chunks_exact_mut(rows).zip(forces) {
@@ -1680,6 +1733,8 @@ pub struct ReducedTransient {
     time: f64,
     steps: usize,
     pending: Pending,
+    /// The recovered values of [`Self::pending`]'s block: the scalars', the fields'.
+    recovered: [Recovered; 2],
     /// Steps recorded together ([`RECOVERY_BLOCK`], or 1 for a live view).
     block: usize,
     growth: Growth,
@@ -1752,6 +1807,7 @@ impl ReducedTransient {
             time: 0.0,
             steps: 0,
             pending: Pending::default(),
+            recovered: Default::default(),
             block: RECOVERY_BLOCK,
             growth,
             effective: Effective::new(r, symmetric),
@@ -1788,40 +1844,47 @@ impl ReducedTransient {
             interactions,
             accelerations,
             steps,
-        } = std::mem::take(&mut self.pending);
+        } = &mut self.pending;
         if steps.is_empty() {
             return Ok(());
         }
         let m = &self.reduced;
         let w = m.weight_columns;
-        let fields = (self.record.settings.record == Recording::All).then(|| {
-            m.fields.block(
-                w,
-                &coordinates,
-                &weights,
-                interactions.clone(),
-                &accelerations,
-            )
-        });
-        let (scalars, scalar_accelerations) =
-            m.scalars
-                .block(w, &coordinates, &weights, interactions, &accelerations);
-        let (fields, field_accelerations) = fields.unzip();
+        let [scalars, fields] = &mut self.recovered;
+        let all = self.record.settings.record == Recording::All;
+        if all {
+            m.fields
+                .block(w, coordinates, weights, interactions, accelerations, fields);
+        }
+        m.scalars.block(
+            w,
+            coordinates,
+            weights,
+            interactions,
+            accelerations,
+            scalars,
+        );
         let bridge = &self.bridge;
         let (record, growth) = (&mut self.record, &self.growth);
-        let mut steps = steps.iter();
-        m.each_step(
-            &scalars,
-            &scalar_accelerations,
-            fields.as_deref(),
-            field_accelerations.as_deref().unwrap_or_default(),
+        let mut times = steps.iter();
+        let recorded = m.each_step(
+            &scalars.values,
+            &scalars.accelerations,
+            all.then_some(fields.values.as_slice()),
+            &fields.accelerations,
             |d, a, nodes| {
-                let &(time, step) = steps.next().unwrap_or_else(|| unreachable!());
+                let &(time, step) = times.next().unwrap_or_else(|| unreachable!());
                 growth.check_largest(largest_magnitude(nodes), time, step)?;
                 record.advance_with(|time, front| m.sample(bridge, d, a, time, front));
                 Ok(())
             },
-        )
+        );
+        for buffer in [coordinates, interactions, accelerations] {
+            buffer.clear();
+        }
+        weights.clear();
+        steps.clear();
+        recorded
     }
 
     /// Advances one time step.
