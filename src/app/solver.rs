@@ -779,7 +779,8 @@ impl Drop for SolverHandle {
 
 /// The passage the app plays live (beside `analyses::passage`, which runs a passage to its
 /// end): the load over the bridge on the chosen integration, advanced one step at a time
-/// and recorded at every step, with its quasi-static reference computed once at the start.
+/// and recorded in the stepper's blocks, whole before every publication
+/// ([`Self::flush`]), with its quasi-static reference computed once at the start.
 struct LivePassage {
     bridge: Arc<PrestressedBridge>,
     stepper: Box<dyn Stepper + Send>,
@@ -825,8 +826,7 @@ impl LivePassage {
             ),
         };
         ts.method = settings.integration.method();
-        let mut stepper = facts.stepper(&bridge, ts)?;
-        stepper.record_every_step();
+        let stepper = facts.stepper(&bridge, ts)?;
         // The reference on the run's own time grid, once per run.
         let record = stepper.progress().record;
         let (dt, end) = (record.dt, record.end_time);
@@ -884,20 +884,32 @@ impl LivePassage {
 
     /// One step; false once the observation period is over.
     fn step(&mut self) -> Result<bool, SolverError> {
-        match self.stepper.step()? {
-            StepOutcome::Finished => Ok(false),
-            StepOutcome::Advanced { .. } => {
-                if let Some(s) = self.stepper.progress().record.history.last() {
-                    self.history.push(s);
-                    let dead = &self.bridge.dead.hanger_forces;
-                    for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
-                        let dn = (n - d).abs();
-                        if dn.is_finite() {
-                            *m = m.max(dn);
-                        }
-                    }
+        let stepped = self.stepper.step();
+        self.take_in();
+        Ok(stepped? != StepOutcome::Finished)
+    }
+
+    /// Records every step taken (the reduced model records them in blocks), so that the
+    /// history, the DAFs and the hangers' ΔN maxima are those of the state drawn; a step
+    /// found diverging here fails as in [`Self::step`].
+    fn flush(&mut self) -> Result<(), SolverError> {
+        let flushed = self.stepper.flush_record();
+        self.take_in();
+        flushed
+    }
+
+    /// Takes in the samples recorded since it last looked: into the history and the
+    /// hangers' ΔN maxima.
+    fn take_in(&mut self) {
+        let recorded = &self.stepper.progress().record.history;
+        let dead = &self.bridge.dead.hanger_forces;
+        for s in recorded.get(self.history.t.len()..).unwrap_or_default() {
+            self.history.push(s);
+            for ((m, n), d) in self.hanger_dn_max.iter_mut().zip(&s.hanger_n).zip(dead) {
+                let dn = (n - d).abs();
+                if dn.is_finite() {
+                    *m = m.max(dn);
                 }
-                Ok(true)
             }
         }
     }
@@ -991,7 +1003,21 @@ impl Companion {
         if self.diverged.is_some() || self.passage.finished() {
             return;
         }
-        if let Err(e) = self.passage.step() {
+        let stepped = self.passage.step().map(drop);
+        self.stop_where_failed(stepped);
+    }
+
+    /// Records every step taken ([`LivePassage::flush`]).
+    fn flush(&mut self) {
+        if self.diverged.is_none() {
+            let flushed = self.passage.flush();
+            self.stop_where_failed(flushed);
+        }
+    }
+
+    /// Stops this model where `done` failed (its time and why); it keeps its last state.
+    fn stop_where_failed(&mut self, done: Result<(), SolverError>) {
+        if let Err(e) = done {
             self.diverged = Some((self.passage.failure_time(&e), e.to_string()));
         }
     }
@@ -1447,12 +1473,7 @@ impl Worker {
                     break;
                 }
                 Err(e) => {
-                    self.playing = false;
-                    let time = run.failure_time(&e);
-                    self.snapshot.status = RunStatus::Diverged {
-                        time,
-                        cause: e.to_string(),
-                    };
+                    self.stop_diverged(&e);
                     return;
                 }
             }
@@ -1467,6 +1488,25 @@ impl Worker {
             } else {
                 RunStatus::Paused
             };
+        }
+    }
+
+    /// Stops the run where a step failed with `e`; the snapshot keeps its last state.
+    fn stop_diverged(&mut self, e: &SolverError) {
+        self.playing = false;
+        let time = self.run.as_ref().map_or(0.0, |run| run.failure_time(e));
+        self.snapshot.status = RunStatus::Diverged {
+            time,
+            cause: e.to_string(),
+        };
+    }
+
+    /// Records every step the passages have taken, before a publication: the record
+    /// published is then the drawn state's ([`LivePassage::flush`]).
+    fn flush(&mut self) {
+        self.companions.iter_mut().for_each(Companion::flush);
+        if let Some(Err(e)) = self.run.as_mut().map(LivePassage::flush) {
+            self.stop_diverged(&e);
         }
     }
 
@@ -1508,6 +1548,7 @@ impl Worker {
         }
         self.steps_since_publish = 0;
         self.last_publish = now;
+        self.flush();
         let s = &mut self.snapshot;
         s.settings = self.settings.clone();
         s.playback_rate = self.rate;
@@ -1753,6 +1794,165 @@ mod tests {
             lines[1..]
                 .iter()
                 .all(|l| l.split(',').count() == 10 && !l.ends_with(','))
+        );
+    }
+
+    /// A headless worker on `scenario` ready to play `settings`' passage.
+    fn played(scenario: &str, settings: RunSettings) -> Worker {
+        let shared = Arc::new(Mutex::new(Arc::new(Snapshot::empty())));
+        let mut worker = Worker::new(shared, Box::new(|| {}), settings, CurveDriver::Off);
+        worker.load(Scenario::load(scenario, &[]).expect("a scenario"));
+        worker
+    }
+
+    /// The batch run of the worker's passage (its record's own settings), not yet stepped.
+    fn batch_of(worker: &Worker) -> Box<dyn Stepper + Send> {
+        let (run, facts) = (worker.run.as_ref(), worker.facts.as_ref());
+        let (run, facts) = run.zip(facts).expect("the passage");
+        let record = &run.stepper.progress().record.settings;
+        facts
+            .stepper(&run.bridge, record.clone())
+            .expect("the batch run")
+    }
+
+    /// Every number of a sample, in a fixed order.
+    fn numbers(s: &Sample) -> Vec<f64> {
+        let scalars = [s.time, s.front, s.girder_u3_050, s.girder_u3_075];
+        let more = [s.girder_a3_050, s.girder_a3_075, s.arch_u3_crown];
+        let fields = [&s.girder_a3, &s.girder_m2, &s.girder_n, &s.arch_m2];
+        let fields = fields.into_iter().chain([&s.arch_n, &s.hanger_n]);
+        scalars
+            .into_iter()
+            .chain(more)
+            .chain(fields.flatten().copied())
+            .collect()
+    }
+
+    /// Whether `a` and `b` agree to `1e-12` of their largest magnitude (of each series).
+    fn assert_agree(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
+        assert_eq!(a.len(), b.len(), "{what}: lengths");
+        let width = a.first().map_or(0, Vec::len);
+        for i in 0..width {
+            let size = a.iter().chain(b).map(|x| x[i].abs()).fold(0.0, f64::max);
+            for (k, (x, y)) in a.iter().zip(b).enumerate() {
+                assert_eq!(x.len(), y.len(), "{what}: widths at {k}");
+                let (x, y) = (x[i], y[i]);
+                assert!(
+                    (x - y).abs() <= 1e-12 * size,
+                    "{what}[{k}][{i}]: {x} against {y}"
+                );
+            }
+        }
+    }
+
+    /// Issue 12: the played passage records in the reduced model's blocks, whole at every
+    /// publication: the published history is as long as the steps taken, the state drawn
+    /// is the batch run's after as many steps, and the whole record, the batch run's.
+    #[test]
+    fn a_played_reduced_passage_records_what_its_batch_run_records() {
+        let mut worker = played("paper-300", RunSettings::default());
+        let mut batch = batch_of(&worker);
+        let mut taken = 0;
+        let chunks = [1, 2, 3, 5, 8, 13, 21, 31, 32, 33, 64];
+        for n in chunks.into_iter().cycle() {
+            worker.advance(n);
+            worker.publish(true);
+            for _ in 0..n {
+                if batch.step().expect("a stable passage") != StepOutcome::Finished {
+                    taken += 1;
+                }
+            }
+            let s = &worker.snapshot;
+            assert_eq!(s.history.t.len(), taken + 1, "after {taken} steps");
+            assert_eq!(s.time, s.history.t[taken]);
+            let drawn = [s.displacement.to_vec()];
+            assert_agree(&drawn, &[batch.state().displacement], "the drawn state");
+            if s.status == RunStatus::Finished {
+                break;
+            }
+        }
+        let run = worker.run.as_ref().expect("the passage");
+        let played: Vec<Vec<f64>> = run
+            .stepper
+            .progress()
+            .record
+            .history
+            .iter()
+            .map(numbers)
+            .collect();
+        let recorded = &batch.progress().record.history;
+        assert_eq!(recorded.len(), taken + 1);
+        assert_agree(
+            &played,
+            &recorded.iter().map(numbers).collect::<Vec<_>>(),
+            "the record",
+        );
+        let published = worker.snapshot.history.samples();
+        let scalars = |s: &Sample| {
+            let mut s = s.clone();
+            s.keep_scalars();
+            numbers(&s)
+        };
+        assert_agree(
+            &published.iter().map(scalars).collect::<Vec<_>>(),
+            &recorded.iter().map(scalars).collect::<Vec<_>>(),
+            "the published history",
+        );
+        let dead = &run.bridge.dead.hanger_forces;
+        let largest = (0..dead.len())
+            .map(|h| {
+                recorded
+                    .iter()
+                    .map(|s| (s.hanger_n[h] - dead[h]).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        assert_agree(
+            std::slice::from_ref(&run.hanger_dn_max),
+            &[largest],
+            "the hangers' ΔN maxima",
+        );
+    }
+
+    /// Issue 12: beyond the moving mass's stability limit (NSA at α = 12 on the beam, as
+    /// in tests/modal_superposition.rs), the played passage stops where its batch run
+    /// does, with its error, though the growth is found in a block of steps.
+    #[test]
+    fn a_played_reduced_passage_diverges_where_its_batch_run_does() {
+        let mut worker = played("beam", RunSettings::default());
+        let (bridge, facts) = (worker.snapshot.bridge.clone(), worker.facts.clone());
+        let (bridge, facts) = bridge.zip(facts).expect("the beam");
+        let settings = RunSettings {
+            // The beam has no speed scale: ϑ is the speed in m/s.
+            theta: 12.0 * 2.0 * facts.first_vertical_hz * bridge.model.span,
+            ..RunSettings::default()
+        };
+        worker.handle(Command::SetRun(settings));
+        let mut batch = batch_of(&worker);
+        let error = crate::analyses::passage::step_to_end(batch.as_mut(), &|| false)
+            .expect("not cancelled")
+            .expect("a passage beyond the stability limit");
+        while matches!(
+            worker.snapshot.status,
+            RunStatus::Paused | RunStatus::Playing
+        ) {
+            worker.advance(7);
+            worker.publish(true);
+        }
+        let SolverError::Diverged { time, step, .. } = &error else {
+            panic!("{error}");
+        };
+        assert_ne!(step % 7, 0, "step {step} ends a publication's steps");
+        let cause = error.to_string();
+        assert_eq!(
+            worker.snapshot.status,
+            RunStatus::Diverged { time: *time, cause }
+        );
+        assert_eq!(worker.snapshot.history.t.len(), *step);
+        assert_agree(
+            &[worker.snapshot.displacement.to_vec()],
+            &[batch.state().displacement],
+            "the state at the failed step",
         );
     }
 

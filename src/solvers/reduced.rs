@@ -1657,6 +1657,10 @@ struct Pending {
     interactions: Vec<f64>,
     /// q̈ (modes × steps).
     accelerations: Vec<f64>,
+    /// q̇ (modes × steps).
+    velocities: Vec<f64>,
+    /// The load's column forces (columns × steps).
+    forces: Vec<f64>,
     /// Time and step number of every column.
     steps: Vec<(f64, usize)>,
 }
@@ -1680,8 +1684,6 @@ pub struct ReducedTransient {
     time: f64,
     steps: usize,
     pending: Pending,
-    /// Steps recorded together ([`RECOVERY_BLOCK`], or 1 for a live view).
-    block: usize,
     growth: Growth,
     /// The moving mass's effective matrix (unused without one).
     effective: Effective,
@@ -1752,7 +1754,6 @@ impl ReducedTransient {
             time: 0.0,
             steps: 0,
             pending: Pending::default(),
-            block: RECOVERY_BLOCK,
             growth,
             effective: Effective::new(r, symmetric),
         })
@@ -1780,13 +1781,17 @@ impl ReducedTransient {
 
     /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
     /// Φᵀ) E F and the accelerations P_a Φ Q̈ (the fields only where the settings record
-    /// them), then checks the growth and records them in order.
+    /// them), then checks the growth and records them in order. Where a step's growth
+    /// fails, the steps before it stay recorded and the state goes back to that step's,
+    /// as where it had been recorded on its own.
     fn flush(&mut self) -> Result<(), SolverError> {
         let Pending {
             coordinates,
             weights,
             interactions,
             accelerations,
+            velocities,
+            forces,
             steps,
         } = std::mem::take(&mut self.pending);
         if steps.is_empty() {
@@ -1809,19 +1814,30 @@ impl ReducedTransient {
         let (fields, field_accelerations) = fields.unzip();
         let bridge = &self.bridge;
         let (record, growth) = (&mut self.record, &self.growth);
-        let mut steps = steps.iter();
-        m.each_step(
+        let mut recorded = 0;
+        let checked = m.each_step(
             &scalars,
             &scalar_accelerations,
             fields.as_deref(),
             field_accelerations.as_deref().unwrap_or_default(),
             |d, a, nodes| {
-                let &(time, step) = steps.next().unwrap_or_else(|| unreachable!());
+                let (time, step) = steps[recorded];
                 growth.check_largest(largest_magnitude(nodes), time, step)?;
                 record.advance_with(|time, front| m.sample(bridge, d, a, time, front));
+                recorded += 1;
                 Ok(())
             },
-        )
+        );
+        if checked.is_err() {
+            let (r, c) = (m.len(), m.columns());
+            let modal = |x: &[f64]| DVector::from_column_slice(&x[recorded * r..][..r]);
+            self.q = modal(&coordinates);
+            self.v = modal(&velocities);
+            self.a = modal(&accelerations);
+            self.columns = forces[recorded * c..][..c].to_vec();
+            (self.time, self.steps) = steps[recorded];
+        }
+        checked
     }
 
     /// Advances one time step.
@@ -1917,7 +1933,9 @@ impl ReducedTransient {
         at_end.weight.add_to(&m, &mut columns);
         pending.steps.push((t_next, step_next));
         pending.coordinates.extend(q1.iter());
+        pending.velocities.extend(v1.iter());
         pending.accelerations.extend(a1.iter());
+        pending.forces.extend(columns.iter());
         pending.weights.push(at_end.weight);
         self.columns = columns;
         self.q = q1;
@@ -1925,7 +1943,7 @@ impl ReducedTransient {
         self.a = a1;
         self.time = t_next;
         self.steps = step_next;
-        if self.pending.steps.len() >= self.block || self.record.is_finished_at(self.time) {
+        if self.pending.steps.len() >= RECOVERY_BLOCK || self.record.is_finished_at(self.time) {
             self.flush()?;
         }
         Ok(StepOutcome::Advanced { iterations: 1 })
@@ -1952,8 +1970,8 @@ impl Stepper for ReducedTransient {
             acceleration: (shapes * &self.a).as_slice().to_vec(),
         }
     }
-    fn record_every_step(&mut self) {
-        self.block = 1;
+    fn flush_record(&mut self) -> Result<(), SolverError> {
+        self.flush()
     }
     /// On the reduced model's static response matrices (the run is linearised).
     fn quasi_static(

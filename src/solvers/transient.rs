@@ -442,9 +442,13 @@ pub trait Stepper {
     /// The live state at the integration's clock, for drawing (the reduced run expands
     /// its modal coordinates here, so it is not for every step of a batch run).
     fn state(&self) -> State;
-    /// Records every step's sample as the step is taken, so that the record never lags
-    /// the state (a live view); a batch run may record in blocks.
-    fn record_every_step(&mut self) {}
+    /// Records every step taken so far, so that the record is the [`Self::state`]'s (a
+    /// live view calls it before it shows them): a run may record in blocks (the reduced
+    /// one does), and then its record lags its state until the block is full. A step
+    /// found diverging here is returned as [`Self::step`] returns it.
+    fn flush_record(&mut self) -> Result<(), SolverError> {
+        Ok(())
+    }
     /// The quasi-static reference of the run's load with its front at c t for each of
     /// `times` (linear about the prestressed state where `linearised`), measured as the run
     /// measures: on the whole model, solved again for every position, the responses of
