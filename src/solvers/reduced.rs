@@ -1710,6 +1710,10 @@ struct Pending {
     interactions: Vec<f64>,
     /// q̈ (modes × steps).
     accelerations: Vec<f64>,
+    /// q̇ (modes × steps).
+    velocities: Vec<f64>,
+    /// The load's column forces (columns × steps).
+    forces: Vec<f64>,
     /// Time and step number of every column.
     steps: Vec<(f64, usize)>,
 }
@@ -1735,8 +1739,6 @@ pub struct ReducedTransient {
     pending: Pending,
     /// The recovered values of [`Self::pending`]'s block: the scalars', the fields'.
     recovered: [Recovered; 2],
-    /// Steps recorded together ([`RECOVERY_BLOCK`], or 1 for a live view).
-    block: usize,
     growth: Growth,
     /// The moving mass's effective matrix (unused without one).
     effective: Effective,
@@ -1808,7 +1810,6 @@ impl ReducedTransient {
             steps: 0,
             pending: Pending::default(),
             recovered: Default::default(),
-            block: RECOVERY_BLOCK,
             growth,
             effective: Effective::new(r, symmetric),
         })
@@ -1836,13 +1837,17 @@ impl ReducedTransient {
 
     /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
     /// Φᵀ) E F and the accelerations P_a Φ Q̈ (the fields only where the settings record
-    /// them), then checks the growth and records them in order.
+    /// them), then checks the growth and records them in order. Where a step's growth
+    /// fails, the steps before it stay recorded and the state goes back to that step's,
+    /// as where it had been recorded on its own.
     fn flush(&mut self) -> Result<(), SolverError> {
         let Pending {
             coordinates,
             weights,
             interactions,
             accelerations,
+            velocities,
+            forces,
             steps,
         } = &mut self.pending;
         if steps.is_empty() {
@@ -1866,25 +1871,35 @@ impl ReducedTransient {
         );
         let bridge = &self.bridge;
         let (record, growth) = (&mut self.record, &self.growth);
-        let mut times = steps.iter();
-        let recorded = m.each_step(
+        let mut recorded = 0;
+        let checked = m.each_step(
             &scalars.values,
             &scalars.accelerations,
             all.then_some(fields.values.as_slice()),
             &fields.accelerations,
             |d, a, nodes| {
-                let &(time, step) = times.next().unwrap_or_else(|| unreachable!());
+                let (time, step) = steps[recorded];
                 growth.check_largest(largest_magnitude(nodes), time, step)?;
                 record.advance_with(|time, front| m.sample(bridge, d, a, time, front));
+                recorded += 1;
                 Ok(())
             },
         );
-        for buffer in [coordinates, interactions, accelerations] {
+        if checked.is_err() {
+            let (r, c) = (m.len(), m.columns());
+            let modal = |x: &[f64]| DVector::from_column_slice(&x[recorded * r..][..r]);
+            self.q = modal(coordinates);
+            self.v = modal(velocities);
+            self.a = modal(accelerations);
+            self.columns = forces[recorded * c..][..c].to_vec();
+            (self.time, self.steps) = steps[recorded];
+        }
+        for buffer in [coordinates, interactions, accelerations, velocities, forces] {
             buffer.clear();
         }
         weights.clear();
         steps.clear();
-        recorded
+        checked
     }
 
     /// Advances one time step.
@@ -1980,7 +1995,9 @@ impl ReducedTransient {
         at_end.weight.add_to(&m, &mut columns);
         pending.steps.push((t_next, step_next));
         pending.coordinates.extend(q1.iter());
+        pending.velocities.extend(v1.iter());
         pending.accelerations.extend(a1.iter());
+        pending.forces.extend(columns.iter());
         pending.weights.push(at_end.weight);
         self.columns = columns;
         self.q = q1;
@@ -1988,7 +2005,7 @@ impl ReducedTransient {
         self.a = a1;
         self.time = t_next;
         self.steps = step_next;
-        if self.pending.steps.len() >= self.block || self.record.is_finished_at(self.time) {
+        if self.pending.steps.len() >= RECOVERY_BLOCK || self.record.is_finished_at(self.time) {
             self.flush()?;
         }
         Ok(StepOutcome::Advanced { iterations: 1 })
@@ -2015,8 +2032,8 @@ impl Stepper for ReducedTransient {
             acceleration: (shapes * &self.a).as_slice().to_vec(),
         }
     }
-    fn record_every_step(&mut self) {
-        self.block = 1;
+    fn flush_record(&mut self) -> Result<(), SolverError> {
+        self.flush()
     }
     /// On the reduced model's static response matrices (the run is linearised).
     fn quasi_static(
