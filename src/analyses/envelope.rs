@@ -16,12 +16,12 @@ use super::dynamic_amplification::{self, Dafs};
 use super::passage;
 use super::sweep::{CaseStatus, Variant};
 use crate::bridge::responses::Sample;
-use crate::error::{Error, InputError, SolverError, shown};
+use crate::error::{Error, InputError, shown};
 use crate::loads::moving_strip::MassModel;
 use crate::loads::trains::Train;
 use crate::scenario::Method;
 use crate::solvers::reduced;
-use crate::solvers::transient::{self, TransientSettings};
+use crate::solvers::transient::{self, Recording, TransientSettings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -193,9 +193,15 @@ pub struct Envelope {
     pub checks: Vec<Check>,
 }
 
-/// A train's static passage (weight only, linear) at front positions every half girder
-/// element.
-pub fn static_passage(variant: &Variant, train: &Train) -> Result<Vec<Sample>, SolverError> {
+/// A train's static passage (weight only, linear about the prestressed state) at front
+/// positions every half girder element: on the reduced model's static response matrices
+/// P K_T0⁻¹ E for the modal method (the same linear statics, without a solve per
+/// position), on the whole model for the direct one.
+pub fn static_passage(
+    variant: &Variant,
+    train: &Train,
+    method: Method,
+) -> Result<Vec<Sample>, Error> {
     let bridge = &variant.bridge;
     let model = &bridge.model;
     let element = model
@@ -207,8 +213,20 @@ pub fn static_passage(variant: &Variant, train: &Train) -> Result<Vec<Sample>, S
     let end = model.span + train.length();
     let count = (end / step).ceil() as usize;
     let times: Vec<f64> = (0..=count).map(|k| k as f64 * step).collect();
-    let load = TransientSettings::train(bridge, train, MassModel::Mfm.terms(), 1.0, true).load;
-    transient::quasi_static(bridge, &load, &times, true)
+    let settings = TransientSettings::train(bridge, train, MassModel::Mfm.terms(), 1.0, true);
+    match method {
+        Method::Modal => {
+            let cutoff = reduced::cutoff_hz(&settings, variant.facts.rule, model.span);
+            let reduced = variant.facts.reduced(bridge, cutoff)?;
+            Ok(reduced.quasi_static(bridge, &settings.load, &times, Recording::All))
+        }
+        Method::Direct => Ok(transient::quasi_static(
+            bridge,
+            &settings.load,
+            &times,
+            true,
+        )?),
+    }
 }
 
 /// The settings of a linearised passage of a train at `speed` m/s with the spec's model
@@ -364,10 +382,6 @@ pub fn run_points(
 ) -> Result<Vec<Point>, Error> {
     check_spec(spec)?;
     let band_hz = bridge_code::acceleration_band_hz(&variant.facts.vertical_frequencies_hz());
-    let references: Vec<Vec<Sample>> = trains
-        .par_iter()
-        .map(|&t| static_passage(variant, &spec.trains[t]))
-        .collect::<Result<_, _>>()?;
     let cases: Vec<(usize, f64)> = (0..trains.len())
         .flat_map(|t| spec.speeds_mps.iter().map(move |&v| (t, v)))
         .collect();
@@ -376,6 +390,10 @@ pub fn run_points(
         .map(|&(t, v)| point_settings(variant, &spec.trains[trains[t]], v, spec))
         .collect();
     variant.facts.prepare_reduced(&variant.bridge, &settings)?;
+    let references: Vec<Vec<Sample>> = trains
+        .par_iter()
+        .map(|&t| static_passage(variant, &spec.trains[t], spec.method))
+        .collect::<Result<_, _>>()?;
     let results: Vec<Result<Point, Error>> = cases
         .par_iter()
         .map(|&(t, v)| {
@@ -413,7 +431,10 @@ pub fn assemble(
     // The code's factors and the static LM71 reference.
     let n0 = variant.facts.first_vertical_hz;
     let lm71 = Train::lm71_for_span(span, bridge.scenario.steel.gravity)?;
-    let lm71_static = Maxima::of(&static_passage(variant, &lm71)?, &bridge.dead.hanger_forces);
+    let lm71_static = Maxima::of(
+        &static_passage(variant, &lm71, spec.method)?,
+        &bridge.dead.hanger_forces,
+    );
     let members: Vec<MemberCode> = members(variant)
         .into_iter()
         .map(|m| {
