@@ -55,6 +55,7 @@ use faer::linalg::cholesky::llt;
 use faer::linalg::lu::partial_pivoting;
 use faer::linalg::matmul::matmul;
 use faer::perm::PermRef;
+use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
@@ -346,6 +347,12 @@ fn mul(out: MatMut<'_, f64>, accum: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64
     matmul(out, accum, a, b, 1.0, Par::Seq);
 }
 
+/// A column as a faer view.
+fn view_mut_column(v: &mut DVector<f64>) -> MatMut<'_, f64> {
+    let r = v.len();
+    MatMut::from_column_major_slice_mut(v.as_mut_slice(), r, 1)
+}
+
 fn view(m: &DMatrix<f64>) -> MatRef<'_, f64> {
     MatRef::from_column_major_slice(m.as_slice(), m.nrows(), m.ncols())
 }
@@ -395,6 +402,34 @@ fn integrate(xa: f64, xb: f64, length: f64, mut f: impl FnMut(f64, f64)) {
     }
     for &(g, w) in gauss_01(4) {
         f(xa + g * width, w * width * length);
+    }
+}
+
+/// The powers of ξ of a cubic on an element of `length` at ξ = `xi` and their first and
+/// second X1-derivatives: a cubic's value and derivatives are its coefficients' dot
+/// products with them ([`TrackElement::cubics`]).
+fn cubic_powers(xi: f64, length: f64) -> [[f64; 4]; 3] {
+    let l = length;
+    [
+        [1.0, xi, xi * xi, xi * xi * xi],
+        [0.0, 1.0 / l, 2.0 * xi / l, 3.0 * xi * xi / l],
+        [0.0, 0.0, 2.0 / (l * l), 6.0 * xi / (l * l)],
+    ]
+}
+
+/// Adds the cubic's rows (modes × 4, [`TrackElement::cubics`]) combined by `coefficients`
+/// to `out`: one pass over its four columns.
+fn add_cubic(out: &mut [f64], cubic: &DMatrix<f64>, coefficients: [f64; 4]) {
+    if coefficients.iter().all(|c| *c == 0.0) {
+        return;
+    }
+    let [c0, c1, c2, c3] = coefficients;
+    let (columns, r) = (cubic.as_slice(), cubic.nrows());
+    let (p0, rest) = columns.split_at(r);
+    let (p1, rest) = rest.split_at(r);
+    let (p2, p3) = rest.split_at(r);
+    for ((((o, x0), x1), x2), x3) in out.iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
+        *o += c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3;
     }
 }
 
@@ -840,37 +875,24 @@ impl ReducedModel {
     fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
         let (n, _, _) = track_rows(&BeamShape::at(xi, t.length), self.eccentricity);
-        let l = t.length;
-        // Φ̄_i, Φ̄_i′, Φ̄_i″ from the cubic's coefficients.
-        let powers = [
-            [1.0, xi, xi * xi, xi * xi * xi],
-            [0.0, 1.0 / l, 2.0 * xi / l, 3.0 * xi * xi / l],
-            [0.0, 0.0, 2.0 / (l * l), 6.0 * xi / (l * l)],
-        ];
-        // Σ_d factor_d Φ̄^(d) added to `out`: the powers' coefficients combined first, then
-        // one pass over the cubic's four columns.
-        let combine = |out: &mut [f64], cubic: &DMatrix<f64>, terms: &[(usize, f64)]| {
+        let powers = cubic_powers(xi, t.length);
+        // Σ_d factor_d Φ̄^(d) in the cubic's coefficients: the powers' coefficients combined.
+        let combine = |terms: &[(usize, f64)]| {
             let mut coefficients = [0.0; 4];
             for &(d, factor) in terms {
                 for (c, p) in coefficients.iter_mut().zip(&powers[d]) {
                     *c += factor * p;
                 }
             }
-            if coefficients.iter().all(|c| *c == 0.0) {
-                return;
-            }
-            let [c0, c1, c2, c3] = coefficients;
-            let (columns, r) = (cubic.as_slice(), cubic.nrows());
-            let (p0, rest) = columns.split_at(r);
-            let (p1, rest) = rest.split_at(r);
-            let (p2, p3) = rest.split_at(r);
-            for ((((o, x0), x1), x2), x3) in out.iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
-                *o += c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3;
-            }
+            coefficients
         };
         if w.weight != 0.0 {
             if out.modal {
-                combine(out.force.as_mut_slice(), &t.cubics[2], &[(0, -w.weight)]);
+                add_cubic(
+                    out.force.as_mut_slice(),
+                    &t.cubics[2],
+                    combine(&[(0, -w.weight)]),
+                );
             }
             // Nonzero on the weight's columns only (the first ones).
             for (c, row) in &t.columns {
@@ -886,27 +908,48 @@ impl ReducedModel {
         {
             return;
         }
+        let coefficients = [
+            combine(&[(0, 1.0)]),
+            combine(&[(0, w.mass)]),
+            combine(&[(1, w.coriolis), (0, w.flux)]),
+            combine(&[(2, w.centripetal), (1, w.convective)]),
+        ];
         let r = self.len();
         for i in (0..3).filter(|&i| self.directions[i]) {
             let cubic = &t.cubics[i];
             let at = out.stations.a.len();
             out.stations.a.resize(at + r, 0.0);
             if out.modal {
-                combine(&mut out.stations.a[at..], cubic, &[(0, 1.0)]);
+                add_cubic(&mut out.stations.a[at..], cubic, coefficients[0]);
             }
-            let [bm, bc, bk] = &mut out.stations.b;
-            for b in [&mut *bm, &mut *bc, &mut *bk] {
+            for (b, c) in out.stations.b.iter_mut().zip(&coefficients[1..]) {
                 b.resize(at + r, 0.0);
+                add_cubic(&mut b[at..], cubic, *c);
             }
-            combine(&mut bm[at..], cubic, &[(0, w.mass)]);
-            combine(&mut bc[at..], cubic, &[(1, w.coriolis), (0, w.flux)]);
-            combine(
-                &mut bk[at..],
-                cubic,
-                &[(2, w.centripetal), (1, w.convective)],
-            );
             out.stations.points.push((k, n[i]));
+            out.stations.cubics.push(((k, i), coefficients));
         }
+    }
+
+    /// The moving mass's terms over a whole track element `k` with the factors λ, 2cλ,
+    /// c²λ `factors`, in the effective combination `c` (the running sums' part of
+    /// [`Loading::add_effective`] for that element): S with Φ̄ᵀ S Φ̄ their matrix for each
+    /// direction, Φ̄ the element's cubic ([`TrackElement::cubics`]), S = ∫ p (Σ c_d f_d
+    /// p^(d))ᵀ dX1 over the powers p of ξ (exact at the Gauss points: degree 6).
+    fn element_block(&self, k: usize, factors: [f64; 3], c: [f64; 3]) -> Block {
+        let length = self.track[k].length;
+        let mut block = [[0.0; 4]; 4];
+        integrate(0.0, 1.0, length, |xi, dx| {
+            let powers = cubic_powers(xi, length);
+            let b: [f64; 4] =
+                std::array::from_fn(|n| (0..3).map(|d| c[d] * factors[d] * powers[d][n]).sum());
+            for (row, a) in block.iter_mut().zip(&powers[0]) {
+                for (s, b) in row.iter_mut().zip(&b) {
+                    *s += dx * a * b;
+                }
+            }
+        });
+        block
     }
 
     /// The full displacement vector (equations) of modal coordinates `q` and the load's
@@ -1237,7 +1280,14 @@ struct Stations {
     a: Vec<f64>,
     /// The rows that multiply q̈, q̇ and q, laid out as `a`.
     b: [Vec<f64>; 3],
+    /// Each one's track element and direction, and the coefficients of its a, b_M, b_C,
+    /// b_K rows in that element's cubic ([`TrackElement::cubics`]): a = Φ̄ p_a, b = Φ̄ p_b.
+    cubics: Vec<(BlockKey, [[f64; 4]; 4])>,
 }
+
+/// A 4 × 4 matrix S over a track element's cubic Φ̄ (rows × columns): the modal matrix
+/// Φ̄ S Φ̄ᵀ.
+type Block = [[f64; 4]; 4];
 
 impl Stations {
     /// A station's b_M q̈ + b_C q̇ + b_K q at the state `x` = [q̈, q̇, q].
@@ -1397,42 +1447,44 @@ impl Loading {
         (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
     }
 
-    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` and returns
-    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes at `x` = [q̈, q̇, q]
-    /// (the balance's moving-mass terms, paper Appendix eq. A.6, and their part of the
-    /// Newton tangent): the whole elements' running sums are read once, column by column,
-    /// for both.
+    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given and
+    /// returns (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes at `x` =
+    /// [q̈, q̇, q] (the balance's moving-mass terms, paper Appendix eq. A.6, and their part
+    /// of the Newton tangent): the whole elements' running sums are read once, column by
+    /// column, for both.
     fn add_effective(
         &self,
         model: &ReducedModel,
-        effective: &mut DMatrix<f64>,
+        mut effective: Option<&mut DMatrix<f64>>,
         c: [f64; 3],
         x: [&DVector<f64>; 3],
     ) -> DVector<f64> {
         let r = model.len();
         let mut out = DVector::zeros(r);
         let terms: Vec<_> = (0..3)
-            .filter_map(|k| {
-                self.whole_sums(model, k)
-                    .map(|(f, hi, lo)| (k, f, c[k] * f, hi.as_slice(), lo.as_slice()))
-            })
+            .filter_map(|k| self.whole_sums(model, k).map(|(f, hi, lo)| (k, f, hi, lo)))
             .collect();
-        let interaction = out.as_mut_slice();
-        for (j, column) in effective.as_mut_slice().chunks_exact_mut(r).enumerate() {
-            let range = j * r..(j + 1) * r;
-            for &(k, f, fc, hi, lo) in &terms {
-                let fx = f * x[k][j];
-                column
+        for &(k, f, hi, lo) in &terms {
+            let x = MatRef::from_column_major_slice(x[k].as_slice(), r, 1);
+            for (sums, sign) in [(hi, 1.0), (lo, -1.0)] {
+                matmul(
+                    view_mut_column(&mut out),
+                    Accum::Add,
+                    view(sums),
+                    x,
+                    sign * f,
+                    Par::Seq,
+                );
+            }
+            if let Some(e) = effective.as_deref_mut() {
+                let fc = c[k] * f;
+                e.as_mut_slice()
                     .iter_mut()
-                    .zip(interaction.iter_mut())
-                    .zip(hi[range.clone()].iter().zip(&lo[range.clone()]))
-                    .for_each(|((e, o), (h, l))| {
-                        let d = h - l;
-                        *e += fc * d;
-                        *o += fx * d;
-                    });
+                    .zip(hi.as_slice().iter().zip(lo.as_slice()))
+                    .for_each(|(e, (h, l))| *e += fc * (h - l));
             }
         }
+        let interaction = out.as_mut_slice();
         for (_, a, b) in self.stations.iter(r) {
             let value = Stations::value(b, x);
             interaction
@@ -1441,9 +1493,9 @@ impl Loading {
                 .for_each(|(o, a)| *o += value * a);
         }
         let s = self.stations.points.len();
-        if s == 0 {
+        let Some(effective) = effective.filter(|_| s > 0) else {
             return out;
-        }
+        };
         let stations = &self.stations;
         let mut b = vec![0.0; r * s];
         for (k, c) in c.iter().enumerate() {
@@ -1458,6 +1510,16 @@ impl Loading {
             MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
         out
+    }
+
+    /// Adds the stations' terms of the effective matrix in the combination `c`, p_a (Σ c_d
+    /// p_b,d)ᵀ over their elements' cubics ([`Stations::cubics`]), to `blocks`.
+    fn station_blocks(&self, c: [f64; 3], blocks: &mut Vec<(BlockKey, Block)>) {
+        for (key, [a, bm, bc, bk]) in &self.stations.cubics {
+            let b: [f64; 4] = std::array::from_fn(|n| c[0] * bm[n] + c[1] * bc[n] + c[2] * bk[n]);
+            let block = a.map(|a| b.map(|b| a * b));
+            add_block(blocks, *key, &block, 1.0);
+        }
     }
 
     /// Adds the moving mass's interaction forces −(M_ns ä + C_ns u̇ + K_ns u) at the modal
@@ -1485,17 +1547,14 @@ impl Loading {
     }
 }
 
-/// A defect correction ([`Effective::solve`]) has converged when its last correction is
-/// below this fraction of the solution (largest entries): at the rates it is allowed, its
-/// error is then below 1e-13 of the solution, round-off of the factorisation itself.
-pub const REFINED: f64 = 1e-13;
-
-/// The defect corrections [`Effective::solve`] allows on an r × r matrix with `factors`:
-/// half as many as cost a factorisation (⅔ r³ flops for L U, ⅓ r³ for Cholesky, against
-/// 4 r², a product and two triangular solves, a correction), at least two.
-fn refinements(r: usize, factors: Factors) -> usize {
-    let per_factorisation = if factors == Factors::Cholesky { 24 } else { 12 };
-    (r / per_factorisation).max(2)
+/// The columns of the low-rank update [`Effective`] applies to its kept factors, at most,
+/// on an r × r matrix: past it the update's capacitance (an L U of ⅔ p³ flops a step)
+/// and its products (4 p r) cost more than factorising afresh every few steps (⅔ r³ for
+/// L U, ⅓ r³ for Cholesky).
+/// Measured on paper-300, NSA at ϑ = 0.38 (162 modes), callgrind over the steps of six
+/// passages: r/4 1 287, r/2 1 258, 3r/4 1 388, r 1 434 M instructions.
+fn update_limit(r: usize) -> usize {
+    (r / 2).max(8)
 }
 
 /// How [`Effective::lu`] holds its factors.
@@ -1510,31 +1569,74 @@ enum Factors {
     Cholesky,
 }
 
-/// The effective matrix of a moving-mass step and a factorisation of it or of an earlier
-/// step's, their storage kept from step to step: Cholesky's where the moving mass's
-/// matrices are symmetric ([`Terms::symmetric`](crate::loads::moving_strip::Terms::symmetric):
-/// the standard moving mass, whose effective matrix is then positive definite), else L U
-/// with partial pivoting.
+/// A track element and a direction the modes move in: the cubic Φ̄ of a [`Block`].
+type BlockKey = (usize, usize);
+
+/// Adds `sign` × `block` to the entry of `key` in `blocks`.
+fn add_block(blocks: &mut Vec<(BlockKey, Block)>, key: BlockKey, block: &Block, sign: f64) {
+    let at = match blocks.iter().position(|(k, _)| *k == key) {
+        Some(at) => at,
+        None => {
+            blocks.push((key, [[0.0; 4]; 4]));
+            blocks.len() - 1
+        }
+    };
+    for (row, add) in blocks[at].1.iter_mut().zip(block) {
+        for (s, a) in row.iter_mut().zip(add) {
+            *s += sign * a;
+        }
+    }
+}
+
+/// The step whose effective matrix [`Effective`] factorised, as its update needs it.
+#[derive(Debug, Default)]
+struct Reference {
+    /// Its whole elements and their factors ([`Loading::whole`], [`Loading::factors`]).
+    whole: Range<usize>,
+    factors: [f64; 3],
+    /// The effective combination c_m, c_c, c_k of its matrices.
+    c: [f64; 3],
+    /// Its stations' terms ([`Loading::station_blocks`]).
+    blocks: Vec<(BlockKey, Block)>,
+}
+
+/// The effective matrix of a moving-mass step, solved by a factorisation of an earlier
+/// step's, A_ref, and the low-rank update that makes it this step's, A = A_ref + U S Uᵀ
+/// (Sherman-Morrison-Woodbury): from one step to the next the strip covers another element
+/// or so, and its partly covered elements and ∂λ/∂t point terms move, all of it terms
+/// Φ̄ S Φ̄ᵀ over the cubics Φ̄ (modes × 4) of the few track elements whose cover changed,
+/// exact to round-off; factorised afresh where those would be more than
+/// [`update_limit`] columns. Cholesky's factors where the moving mass's matrices are
+/// symmetric ([`Terms::symmetric`](crate::loads::moving_strip::Terms::symmetric): the
+/// standard moving mass, whose effective matrix is then positive definite), else L U with
+/// partial pivoting. All on one thread: the matrix is small, and a sweep runs its
+/// passages in parallel.
 struct Effective {
-    /// The matrix (modes × modes).
+    /// The matrix of the step last factorised (modes × modes).
     matrix: DMatrix<f64>,
     /// Whether it is symmetric.
     symmetric: bool,
-    /// The factors, in place.
+    /// Its factors, in place.
     lu: Mat<f64>,
-    /// What [`Self::lu`] holds (the factors of this or an earlier step's matrix).
+    /// What [`Self::lu`] holds.
     factors: Factors,
     /// The row permutation and its inverse.
     forward: Vec<usize>,
     backward: Vec<usize>,
-    /// Solves since the last factorisation.
-    age: u32,
-    /// Defect corrections given up in a row on the factors of the step just before (the
-    /// matrix changes too much from one step to the next for them: each step is then
-    /// factorised afresh, trying them again only every 2, 4, then 8 steps).
-    declined: u32,
-    /// Solves left to factorise without trying them.
-    waiting: u32,
+    /// What the update is made from.
+    reference: Reference,
+    /// The update's blocks in the order of U's columns, and this step's S of each.
+    keys: Vec<BlockKey>,
+    blocks: Vec<Block>,
+    /// U, the blocks' cubics side by side, Z = A_ref⁻¹ U (modes × [`update_limit`]) and
+    /// Uᵀ Z (columns² of the limit), kept while the factors are.
+    u: Mat<f64>,
+    z: Mat<f64>,
+    utz: Mat<f64>,
+    /// The update's capacitance I + S Uᵀ Z, factorised by L U, and its permutations.
+    capacitance: Mat<f64>,
+    capacitance_forward: Vec<usize>,
+    capacitance_backward: Vec<usize>,
     /// The factorisations' and the solves' scratch.
     scratch: MemBuffer,
 }
@@ -1544,21 +1646,24 @@ impl std::fmt::Debug for Effective {
         f.debug_struct("Effective")
             .field("modes", &self.matrix.nrows())
             .field("factors", &self.factors)
+            .field("update", &self.keys.len())
             .finish_non_exhaustive()
     }
 }
 
 impl Effective {
     fn new(r: usize, symmetric: bool) -> Self {
+        let p = update_limit(r);
         let scratch = StackReq::any_of(&[
             partial_pivoting::factor::lu_in_place_scratch::<usize, f64>(
-                r,
-                r,
+                r.max(p),
+                r.max(p),
                 Par::Seq,
                 Default::default(),
             ),
-            partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(r, 1, Par::Seq),
+            partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(r.max(p), 4, Par::Seq),
             llt::factor::cholesky_in_place_scratch::<f64>(r, Par::Seq, Default::default()),
+            llt::solve::solve_in_place_scratch::<f64>(r, 4, Par::Seq),
         ]);
         Self {
             matrix: DMatrix::zeros(r, r),
@@ -1567,43 +1672,146 @@ impl Effective {
             factors: Factors::None,
             forward: vec![0; r],
             backward: vec![0; r],
-            age: 0,
-            declined: 0,
-            waiting: 0,
+            reference: Reference::default(),
+            keys: Vec::new(),
+            blocks: Vec::new(),
+            u: Mat::zeros(r, p),
+            z: Mat::zeros(r, p),
+            utz: Mat::zeros(p, p),
+            capacitance: Mat::zeros(p, p),
+            capacitance_forward: vec![0; p],
+            capacitance_backward: vec![0; p],
             scratch: MemBuffer::new(scratch),
         }
     }
 
-    /// Solves [`Self::matrix`] x = `rhs` in place: by defect correction on the factors
-    /// kept from an earlier step, x ← x + (LU)⁻¹ (rhs − A x) from x = (LU)⁻¹ rhs (Newton's
-    /// iteration on the linear system, whose limit is its solution: the strip's matrices
-    /// change little from one step to the next), where it converges within
-    /// [`refinements`] corrections (given up as soon as its rate says it will not; not
-    /// tried while [`Self::declined`] says it will not); else by factorising this matrix,
-    /// whose factors the next steps refine from. All on one thread: the matrix is small,
-    /// and a sweep runs its passages in parallel.
-    fn solve(&mut self, rhs: &mut [f64]) {
-        self.age += 1;
-        if self.factors != Factors::None && self.waiting == 0 {
-            if self.refine(rhs) {
-                self.declined = 0;
-                return;
-            }
-            if self.age == 1 {
-                self.declined += 1;
-                self.waiting = (1 << self.declined.min(3)) - 1;
-            }
-        } else {
-            self.waiting = self.waiting.saturating_sub(1);
+    /// Makes this step's effective matrix, diag(`diagonal`) plus `loading`'s moving-mass
+    /// terms in the combination `c` ([`Loading::add_effective`]), the one [`Self::solve`]
+    /// solves, and returns the moving mass's forces at `x`: as the update of the kept
+    /// factors where it is small enough, else by factorising the matrix.
+    fn prepare(
+        &mut self,
+        model: &ReducedModel,
+        loading: &Loading,
+        diagonal: &DVector<f64>,
+        c: [f64; 3],
+        x: [&DVector<f64>; 3],
+    ) -> DVector<f64> {
+        if self.update(model, loading, c) {
+            return loading.add_effective(model, None, c, x);
         }
+        self.matrix.as_mut_slice().fill(0.0);
+        self.matrix.set_diagonal(diagonal);
+        let forces = loading.add_effective(model, Some(&mut self.matrix), c, x);
         self.factorise();
-        self.age = 0;
-        self.factored_solve(rhs);
+        let mut blocks = Vec::new();
+        loading.station_blocks(c, &mut blocks);
+        self.reference = Reference {
+            whole: loading.whole.clone(),
+            factors: loading.factors,
+            c,
+            blocks,
+        };
+        forces
+    }
+
+    /// The update from the factorised step to `loading`'s ([`Self`]): the whole elements
+    /// covered at one and not the other, ± [`ReducedModel::element_block`], and the
+    /// stations' terms, this step's less the factorised step's; false where there are no
+    /// factors or the update would pass [`update_limit`].
+    fn update(&mut self, model: &ReducedModel, loading: &Loading, c: [f64; 3]) -> bool {
+        let reference = &self.reference;
+        let (old, new) = (&reference.whole, &loading.whole);
+        let both = !old.is_empty() && !new.is_empty();
+        if self.factors == Factors::None
+            || reference.c != c
+            || (both && reference.factors != loading.factors)
+        {
+            return false;
+        }
+        let changed: Vec<usize> = (old.start.min(new.start)..old.end.max(new.end))
+            .filter(|k| old.contains(k) != new.contains(k))
+            .collect();
+        let directions: Vec<usize> = (0..3).filter(|&i| model.directions[i]).collect();
+        let limit = update_limit(model.len()) / 4;
+        if changed.len() * directions.len() > limit {
+            return false;
+        }
+        let mut terms = Vec::new();
+        for (key, block) in &reference.blocks {
+            add_block(&mut terms, *key, block, -1.0);
+        }
+        for k in changed {
+            let (sign, factors) = if new.contains(&k) {
+                (1.0, loading.factors)
+            } else {
+                (-1.0, reference.factors)
+            };
+            let block = model.element_block(k, factors, c);
+            for &i in &directions {
+                add_block(&mut terms, (k, i), &block, sign);
+            }
+        }
+        loading.station_blocks(c, &mut terms);
+        let fresh = terms
+            .iter()
+            .filter(|(key, _)| !self.keys.contains(key))
+            .count();
+        if self.keys.len() + fresh > limit {
+            return false;
+        }
+        for (key, _) in &terms {
+            if !self.keys.contains(key) {
+                self.extend(*key, &model.track[key.0].cubics[key.1]);
+            }
+        }
+        self.blocks.fill([[0.0; 4]; 4]);
+        for (key, block) in terms {
+            if let Some(j) = self.keys.iter().position(|k| *k == key) {
+                self.blocks[j] = block;
+            }
+        }
+        true
+    }
+
+    /// Adds the block `key` of cubic `cubic` (modes × 4) to the update: its U columns,
+    /// Z = A_ref⁻¹ U and their rows and columns of Uᵀ Z.
+    fn extend(&mut self, key: BlockKey, cubic: &DMatrix<f64>) {
+        let (r, p) = (cubic.nrows(), 4 * self.keys.len());
+        self.u
+            .as_mut()
+            .submatrix_mut(0, p, r, 4)
+            .copy_from(view(cubic));
+        let mut z = std::mem::replace(&mut self.z, Mat::new());
+        z.as_mut().submatrix_mut(0, p, r, 4).copy_from(view(cubic));
+        self.factored_solve(z.as_mut().submatrix_mut(0, p, r, 4));
+        self.z = z;
+        let (u, z) = (self.u.as_ref(), self.z.as_ref());
+        matmul(
+            self.utz.as_mut().submatrix_mut(0, p, p + 4, 4),
+            Accum::Replace,
+            u.submatrix(0, 0, r, p + 4).transpose(),
+            z.submatrix(0, p, r, 4),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            self.utz.as_mut().submatrix_mut(p, 0, 4, p),
+            Accum::Replace,
+            u.submatrix(0, p, r, 4).transpose(),
+            z.submatrix(0, 0, r, p),
+            1.0,
+            Par::Seq,
+        );
+        self.keys.push(key);
+        self.blocks.push([[0.0; 4]; 4]);
     }
 
     /// Factorises [`Self::matrix`]: by Cholesky where it is symmetric and positive
-    /// definite, else by L U with partial pivoting.
+    /// definite, else by L U with partial pivoting; the update starts empty.
     fn factorise(&mut self) {
+        self.keys.clear();
+        self.blocks.clear();
         self.lu.copy_from(view(&self.matrix));
         if self.symmetric
             && llt::factor::cholesky_in_place(
@@ -1630,52 +1838,73 @@ impl Effective {
         self.factors = Factors::Lu;
     }
 
-    /// The defect correction of [`Self::solve`]; false (and `rhs` untouched) where it
-    /// does not converge.
-    fn refine(&mut self, rhs: &mut [f64]) -> bool {
+    /// Solves the prepared matrix A_ref + U S Uᵀ ([`Self::prepare`]) x = `rhs` in place:
+    /// y = A_ref⁻¹ rhs, then x = y − Z (I + S Uᵀ Z)⁻¹ S Uᵀ y.
+    fn solve(&mut self, rhs: &mut [f64]) {
         let r = rhs.len();
-        let mut x = rhs.to_vec();
-        self.factored_solve(&mut x);
-        let allowed = refinements(r, self.factors);
-        let mut previous = f64::INFINITY;
-        for k in 1..=allowed {
-            let mut defect = rhs.to_vec();
-            matmul(
-                MatMut::from_column_major_slice_mut(&mut defect, r, 1),
-                Accum::Add,
-                view(&self.matrix),
-                MatRef::from_column_major_slice(&x, r, 1),
-                -1.0,
-                Par::Seq,
-            );
-            self.factored_solve(&mut defect);
-            let (mut size, mut step) = (0.0_f64, 0.0_f64);
-            for (x, d) in x.iter_mut().zip(&defect) {
-                *x += d;
-                size = size.max(x.abs());
-                step = step.max(d.abs());
-            }
-            if !step.is_finite() {
-                return false;
-            }
-            if step <= REFINED * size {
-                rhs.copy_from_slice(&x);
-                return true;
-            }
-            // The corrections still needed at the rate of the last two.
-            let rate = step / previous;
-            if rate >= 1.0 || k as f64 + (REFINED * size / step).ln() / rate.ln() > allowed as f64 {
-                return false;
-            }
-            previous = step;
+        self.factored_solve(MatMut::from_column_major_slice_mut(rhs, r, 1));
+        let p = 4 * self.keys.len();
+        if p == 0 {
+            return;
         }
-        false
+        let mut g = vec![0.0; p];
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut g, p, 1),
+            Accum::Replace,
+            self.u.as_ref().submatrix(0, 0, r, p).transpose(),
+            MatRef::from_column_major_slice(rhs, r, 1),
+            1.0,
+            Par::Seq,
+        );
+        let mut h = vec![0.0; p];
+        let (utz, mut k) = (
+            self.utz.as_ref(),
+            self.capacitance.as_mut().submatrix_mut(0, 0, p, p),
+        );
+        for (j, s) in self.blocks.iter().enumerate() {
+            for (a, row) in s.iter().enumerate() {
+                let i = 4 * j + a;
+                h[i] = (0..4).map(|b| row[b] * g[4 * j + b]).sum();
+                for col in 0..p {
+                    k[(i, col)] = f64::from(u8::from(i == col))
+                        + (0..4).map(|b| row[b] * utz[(4 * j + b, col)]).sum::<f64>();
+                }
+            }
+        }
+        let (forward, backward) = (
+            &mut self.capacitance_forward[..p],
+            &mut self.capacitance_backward[..p],
+        );
+        partial_pivoting::factor::lu_in_place(
+            k.rb_mut(),
+            forward,
+            backward,
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+            Default::default(),
+        );
+        partial_pivoting::solve::solve_in_place_with_conj(
+            k.rb(),
+            k.rb(),
+            PermRef::new_checked(forward, backward, p),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut h, p, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+        matmul(
+            MatMut::from_column_major_slice_mut(rhs, r, 1),
+            Accum::Add,
+            self.z.as_ref().submatrix(0, 0, r, p),
+            MatRef::from_column_major_slice(&h, p, 1),
+            -1.0,
+            Par::Seq,
+        );
     }
 
-    /// The factors' inverse applied to `rhs` in place.
-    fn factored_solve(&mut self, rhs: &mut [f64]) {
-        let r = rhs.len();
-        let rhs = MatMut::from_column_major_slice_mut(rhs, r, 1);
+    /// The factors' inverse applied to `rhs` (modes × columns, at most 4) in place.
+    fn factored_solve(&mut self, rhs: MatMut<'_, f64>) {
+        let r = rhs.nrows();
         match self.factors {
             Factors::Cholesky => llt::solve::solve_in_place_with_conj(
                 self.lu.as_ref(),
@@ -1958,10 +2187,8 @@ impl ReducedTransient {
         }
         let correction = if loading.moves_mass() {
             let effective = &mut self.effective;
-            effective.matrix.as_mut_slice().fill(0.0);
-            effective.matrix.set_diagonal(&diagonal);
             residual -=
-                loading.add_effective(&m, &mut effective.matrix, [c_m, c_c, c_k], [&am, &vm, &qm]);
+                effective.prepare(&m, &loading, &diagonal, [c_m, c_c, c_k], [&am, &vm, &qm]);
             let mut x = residual;
             effective.solve(x.as_mut_slice());
             if x.iter().any(|v| !v.is_finite()) {
@@ -2072,12 +2299,21 @@ mod tests {
     }
 
     #[test]
-    fn the_effective_solve_refines_a_kept_factorisation_to_the_direct_solution() {
+    fn the_effective_solve_updates_a_kept_factorisation_to_the_direct_solution() {
         let r = 72;
         let b: Vec<f64> = (0..r).map(|i| (i as f64 * 0.7).sin()).collect();
         let direct = |a: &DMatrix<f64>| {
             let x = view(a).partial_piv_lu().solve(faer::ColRef::from_slice(&b));
             x.iter().copied().collect::<Vec<f64>>()
+        };
+        // Two blocks' cubics and their S, of the size of the moving mass's terms.
+        let cubic = |k: usize| {
+            DMatrix::from_fn(r, 4, |i, j| {
+                ((i * (j + 2) + 5 * k) % 13) as f64 / 13.0 - 0.4
+            })
+        };
+        let block = |k: usize| -> Block {
+            std::array::from_fn(|i| std::array::from_fn(|j| (1 + i + 2 * j + k) as f64 / 7.0))
         };
         // The standard moving mass's matrix is symmetric positive definite and factorised
         // by Cholesky, the others by L U.
@@ -2089,22 +2325,21 @@ mod tests {
         for (is_symmetric, make, factors) in cases {
             let mut effective = Effective::new(r, is_symmetric);
             effective.matrix = make(r, 1.0);
+            effective.factorise();
+            assert_eq!(effective.factors, factors);
+            let mut a = effective.matrix.clone();
+            for k in 0..2 {
+                effective.extend((k, 2), &cubic(k));
+                effective.blocks[k] = block(k);
+                let s = DMatrix::from_fn(4, 4, |i, j| block(k)[i][j]);
+                a += cubic(k) * s * cubic(k).transpose();
+            }
             let mut x = b.clone();
             effective.solve(&mut x);
-            assert_eq!(effective.factors, factors);
-            // A matrix near the factored one is refined from its factors, to round-off;
-            // one far from it (the defect correction diverges) is factorised afresh.
-            for (a, refined) in [(make(r, 1.0001), true), (3.0 * make(r, 1.0), false)] {
-                effective.matrix = a.clone();
-                let mut x = b.clone();
-                let kept = effective.lu.clone();
-                effective.solve(&mut x);
-                assert_eq!(effective.lu == kept, refined);
-                let exact = direct(&a);
-                let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-                for (x, e) in x.iter().zip(&exact) {
-                    assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
-                }
+            let exact = direct(&a);
+            let size = exact.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            for (x, e) in x.iter().zip(&exact) {
+                assert!((x - e).abs() <= 1e-13 * size, "{x} against {e}");
             }
         }
     }
