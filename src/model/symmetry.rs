@@ -87,7 +87,10 @@ impl Mirror {
     /// Whether S x = x, to round-off `tolerance` relative to x's largest magnitude.
     pub fn fixes(&self, x: &[f64], tolerance: f64) -> bool {
         let size = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        (0..x.len()).all(|e| (self.sign[e] * x[self.image[e]] - x[e]).abs() <= tolerance * size)
+        self.reflect(x)
+            .iter()
+            .zip(x)
+            .all(|(sx, x)| (sx - x).abs() <= tolerance * size)
     }
 
     /// x ← (x + S x)/2: the symmetric part.
