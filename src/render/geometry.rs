@@ -12,8 +12,24 @@ use crate::elements::shape::BeamShape;
 use crate::model::{Member, Model};
 use nalgebra::Vector3;
 
-/// Sub-segments drawn inside every beam element.
+/// The most sub-segments drawn inside a beam element.
 pub const SAMPLES_PER_BEAM: usize = 4;
+
+/// The longest sub-segment drawn, as a fraction of the span: a beam element is cut into
+/// as many sub-segments (1 to [`SAMPLES_PER_BEAM`]) as keep each one at most this long.
+/// A 160th of the span is under 6 px across a 880 px view of the whole bridge, where the
+/// cubic's deviation from its chord inside a sub-segment is below a pixel.
+pub const LONGEST_SEGMENT: f64 = 1.0 / 160.0;
+
+/// Sub-segments drawn inside a beam element `length` long on a bridge of `span`.
+fn segments_in(length: f64, span: f64) -> usize {
+    let pieces = (length / (LONGEST_SEGMENT * span)).ceil();
+    if pieces.is_finite() {
+        (pieces as usize).clamp(1, SAMPLES_PER_BEAM)
+    } else {
+        SAMPLES_PER_BEAM
+    }
+}
 
 /// Which kind of member a segment belongs to (for widths and colour rules).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -172,8 +188,9 @@ impl MemberField {
                 model.nodes[el.nodes[1]].position,
             );
             let first = samples.len();
-            for k in 0..=SAMPLES_PER_BEAM {
-                let xi = k as f64 / SAMPLES_PER_BEAM as f64;
+            let pieces = segments_in(el.length, model.span);
+            for k in 0..=pieces {
+                let xi = k as f64 / pieces as f64;
                 samples.push(Sample {
                     base: a + (b - a) * xi,
                     source: SampleSource::Beam {
@@ -184,7 +201,7 @@ impl MemberField {
                 hanger_of.push(None);
             }
             let kind = SegmentKind::of(el.member);
-            segments.extend((0..SAMPLES_PER_BEAM).map(|k| Segment {
+            segments.extend((0..pieces).map(|k| Segment {
                 from: first + k,
                 to: first + k + 1,
                 kind,
@@ -422,9 +439,14 @@ mod tests {
         let mode = &modal::modes(&bridge, 1).expect("modes")[0];
         let field = MemberField::new(model, &bridge.dead.solution.q);
         let state = field.evaluate(model, &mode.shape, None);
+        // The beam's elements are short enough for SAMPLES_PER_BEAM sub-segments each:
+        // samples 0..=SAMPLES_PER_BEAM of the first are its own.
         let first = model.girder_elements[0];
-        // Samples of the first element: 0..=SAMPLES_PER_BEAM.
+        let el = &model.beams[first];
+        assert_eq!(segments_in(el.length, model.span), SAMPLES_PER_BEAM);
         let base = first * (SAMPLES_PER_BEAM + 1);
+        let end = model.nodes[el.nodes[1]].position;
+        assert!((Vector3::from(field.base(base + SAMPLES_PER_BEAM)) - end).norm() < 1e-9);
         let mid = base + SAMPLES_PER_BEAM / 2;
         let x_mid = field.base(mid)[0];
         let hermite = model.girder_u3_at(&mode.shape, x_mid);
@@ -461,6 +483,38 @@ mod tests {
             }
         }
         assert!((field.width - 20.0).abs() < 1e-9, "{}", field.width);
+    }
+
+    #[test]
+    fn elements_are_cut_into_sub_segments_no_longer_than_a_160th_of_the_span() {
+        let scenario = Scenario::load("paper-300", &[]).expect("paper-300");
+        let bridge = PrestressedBridge::new(&scenario).expect("bridge");
+        let model = &bridge.model;
+        let field = MemberField::new(model, &bridge.dead.solution.q);
+        let beams: usize = model
+            .beams
+            .iter()
+            .map(|el| segments_in(el.length, model.span))
+            .sum();
+        assert_eq!(field.segments.len(), beams + model.cables.len());
+        for s in field
+            .segments
+            .iter()
+            .filter(|s| s.kind != SegmentKind::Hanger)
+        {
+            let d = Vector3::from(field.base(s.to)) - Vector3::from(field.base(s.from));
+            // The struts (20 m) are the one member at the cap of four.
+            let longest = if s.kind == SegmentKind::Strut {
+                20.0 / SAMPLES_PER_BEAM as f64
+            } else {
+                LONGEST_SEGMENT * model.span
+            };
+            assert!(d.norm() <= longest + 1e-9, "{:?}: {} m", s.kind, d.norm());
+        }
+        // The ribs' elements (1.2-1.5 m) are drawn whole, the girder's (4.69 m) in three.
+        assert_eq!(segments_in(1.4984, 300.0), 1);
+        assert_eq!(segments_in(4.6875, 300.0), 3);
+        assert_eq!(segments_in(f64::NAN, 300.0), SAMPLES_PER_BEAM);
     }
 
     #[test]
