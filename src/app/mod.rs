@@ -583,7 +583,7 @@ impl eframe::App for TiedArchApp {
         if self.frame_log && self.last_frame_log.elapsed().as_secs_f32() > 1.0 {
             self.last_frame_log = Instant::now();
             eprintln!(
-                "frame: cpu {:.2} ms mean, {:.2} ms max; ui {:.2} ms mean, {:.2} ms max; interval {:.1} ms mean, {:.1} ms max; over {} frames; solver {:.0} steps/s; curves {:?}",
+                "frame: cpu {:.2} ms mean, {:.2} ms max; ui {:.2} ms mean, {:.2} ms max; interval {:.1} ms mean, {:.1} ms max; over {} frames ({} in all); solver {:.0} steps/s; curves {:?}",
                 self.stats.frame.mean,
                 self.stats.frame.max,
                 self.stats.ui.mean,
@@ -591,6 +591,7 @@ impl eframe::App for TiedArchApp {
                 self.stats.interval.mean,
                 self.stats.interval.max,
                 self.stats.ui.recent.len(),
+                self.stats.frames,
                 snap.steps_per_second,
                 snap.curve_progress
             );
@@ -760,6 +761,11 @@ pub fn run_native(options: AppOptions) -> Result<(), String> {
             .with_title("tiedarch: tied-arch bridge under a moving train")
             .with_inner_size([1280.0, 720.0]),
         renderer: eframe::Renderer::Wgpu,
+        // Two frames in flight, not eframe's one: the UI thread lays out and tessellates
+        // the next frame while the adapter still draws the last (on a software rasteriser
+        // such as lavapipe, its threads rasterise while the UI thread works).
+        wgpu_options: eframe::egui_wgpu::WgpuConfiguration::default()
+            .with_surface_config(eframe::egui_wgpu::SurfaceConfig::HIGH_THROUGHPUT),
         ..Default::default()
     };
     eframe::run_native(
