@@ -118,13 +118,29 @@ impl ModalFacts {
     ) -> Result<(), Error> {
         let highest = settings
             .into_iter()
-            .filter(|s| s.method == Method::Modal)
-            .map(|s| reduced::cutoff_hz(s, self.rule, bridge.model.span))
+            .filter_map(|s| self.cutoff_hz(bridge, s))
             .reduce(f64::max);
         match highest {
             Some(cutoff) => self.reduced(bridge, cutoff).map(drop),
             None => Ok(()),
         }
+    }
+
+    /// The cut-off of the reduced model a run of `settings` is integrated on
+    /// ([`reduced::cutoff_hz`]); None for the direct method.
+    pub fn cutoff_hz(
+        &self,
+        bridge: &PrestressedBridge,
+        settings: &TransientSettings,
+    ) -> Option<f64> {
+        (settings.method == Method::Modal)
+            .then(|| reduced::cutoff_hz(settings, self.rule, bridge.model.span))
+    }
+
+    /// The lowest default cut-off, [`reduced::DEFAULT_CUTOFF_OVER_SIXTH`] f6, Hz: the
+    /// quickest reduced model built, the one every slow enough passage runs on.
+    pub fn base_cutoff_hz(&self) -> f64 {
+        reduced::DEFAULT_CUTOFF_OVER_SIXTH / self.rule.sixth_period
     }
 
     /// The stepper of a run: [`Transient`], or [`ReducedTransient`] on this bridge's
@@ -134,10 +150,9 @@ impl ModalFacts {
         bridge: &Arc<PrestressedBridge>,
         settings: TransientSettings,
     ) -> Result<Box<dyn Stepper + Send>, Error> {
-        Ok(match settings.method {
-            Method::Direct => Box::new(Transient::new(Arc::clone(bridge), settings, self.rule)?),
-            Method::Modal => {
-                let cutoff = reduced::cutoff_hz(&settings, self.rule, bridge.model.span);
+        Ok(match self.cutoff_hz(bridge, &settings) {
+            None => Box::new(Transient::new(Arc::clone(bridge), settings, self.rule)?),
+            Some(cutoff) => {
                 let model = self.reduced(bridge, cutoff)?;
                 Box::new(ReducedTransient::new(
                     Arc::clone(bridge),
@@ -157,8 +172,9 @@ impl ModalFacts {
         bridge: &PrestressedBridge,
         lambda: f64,
     ) -> Result<Option<f64>, Error> {
-        let cutoff = reduced::DEFAULT_CUTOFF_OVER_SIXTH / self.rule.sixth_period;
-        Ok(self.reduced(bridge, cutoff)?.stability_limit(lambda))
+        Ok(self
+            .reduced(bridge, self.base_cutoff_hz())?
+            .stability_limit(lambda))
     }
 
     /// α = c / (2 f1 L).

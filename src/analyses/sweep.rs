@@ -156,6 +156,14 @@ pub fn prepare<'a>(
     variant.facts.prepare_reduced(&variant.bridge, &settings)
 }
 
+/// The cut-off of the reduced model `case` (on `variant`, with the strip or a train of
+/// `axles`) runs on ([`ModalFacts::cutoff_hz`]); None where it is integrated on the full
+/// model or cannot be set up (it fails with its own error when run).
+pub fn cutoff_hz(variant: &Variant, case: &Case, axles: Option<&[Axle]>) -> Option<f64> {
+    let settings = case.settings(variant, axles).ok()?.settings;
+    variant.facts.cutoff_hz(&variant.bridge, &settings)
+}
+
 /// A case's result row: the fields of `tiedarch run --json` (read back from shard files).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Row {

@@ -4,9 +4,10 @@
 //!
 //! Each point is a case of `tiedarch::analyses::sweep` (the same [`CaseRun`] as `tiedarch
 //! sweep`, so a point is the CLI's row: its stability check, its DAFs). Natively the cases
-//! run on threads of their own, each taking the next case from a shared counter, so the
-//! points arrive in the curves' order; on wasm, where there are no threads, one case at a
-//! time is stepped inside the solver's rounds, a budget at a time. The order runs the
+//! run on threads of their own, each taking the next case that can run from a shared
+//! queue, so the points arrive in the curves' order, those on the base level first while
+//! one thread builds the highest level; on wasm, where there are no threads, one case at
+//! a time is stepped inside the solver's rounds, a budget at a time. The order runs the
 //! fastest passages first and spreads the speeds (bit-reversed), so that every curve has
 //! its shape after its first few points and fills in from there.
 
@@ -22,7 +23,9 @@ use crate::solvers::transient::{Integration, Recording};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::Arc;
 #[cfg(not(target_arch = "wasm32"))]
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::atomic::{AtomicBool, Ordering};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{self, Receiver};
 use std::time::Duration;
@@ -199,29 +202,46 @@ impl Curves {
     }
 
     /// A thread for every core but one (the passage and the UI keep theirs), at least
-    /// one, each running the next case until none is left or the curves are dropped.
+    /// two (on two cores the passage thread sleeps between its steps at playback rates,
+    /// and a frame of the UI is short), each running the next case [`Queue`] gives it
+    /// until none is left or the curves are dropped. The first builds the highest reduced
+    /// model the curves need before it takes a case, so that the levels between are
+    /// restricted from it rather than each run Lanczos (a failure is the cases' own to
+    /// report), while the others run the cases on the base level.
     #[cfg(not(target_arch = "wasm32"))]
     fn threads(variant: Variant, axles: Option<Vec<Axle>>, cases: Vec<Point>) -> Job {
         let cancel = Arc::new(AtomicBool::new(false));
         let (sender, points) = mpsc::channel();
-        let shared = Arc::new((variant, axles, cases, AtomicUsize::new(0)));
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().max(2) - 1);
+        let queue = Queue::new(&variant, axles.as_deref(), &cases);
+        let shared = Arc::new((variant, axles, cases, queue));
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get().max(3) - 1);
         for i in 0..threads {
             let (shared, cancel, sender) =
                 (Arc::clone(&shared), Arc::clone(&cancel), sender.clone());
             let spawned = std::thread::Builder::new()
                 .name(format!("tiedarch-curves-{i}"))
                 .spawn(move || {
-                    let (variant, axles, cases, next) = &*shared;
+                    let (variant, axles, cases, queue) = &*shared;
                     let stop = || cancel.load(Ordering::Relaxed);
-                    // After its first case (on the base level, the quickest built), the
-                    // first thread builds the highest reduced model the curves need, so
-                    // that the levels between are restricted from it rather than each
-                    // run Lanczos (a failure is the cases' own to report).
-                    let mut first = i == 0;
+                    let prepare = || {
+                        let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
+                        let axles = axles.as_deref();
+                        let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
+                        queue.prepared.store(true, Ordering::Release);
+                    };
+                    if i == 0 {
+                        prepare();
+                    }
                     while !stop() {
-                        let Some(p) = cases.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                            return;
+                        let p = match queue.next() {
+                            Next::Case(k) => &cases[k],
+                            // Waits for the first thread's build (or makes it, where this
+                            // thread asks first).
+                            Next::Wait => {
+                                prepare();
+                                continue;
+                            }
+                            Next::Done => return,
                         };
                         // A case that panics (a bug; its message is printed) ends as a gap,
                         // so the curves' progress still reaches the end.
@@ -237,11 +257,6 @@ impl Curves {
                             .map_or((None, 0), |(row, _)| (p.of(&row), row.steps));
                         if stop() || sender.send(found).is_err() {
                             return;
-                        }
-                        if std::mem::take(&mut first) {
-                            let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
-                            let axles = axles.as_deref();
-                            let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
                         }
                     }
                 });
@@ -321,6 +336,63 @@ impl Curves {
     }
 }
 
+/// The cases not yet taken by the curve threads, in the curves' order, each with the
+/// cut-off of the reduced model it runs on ([`sweep::cutoff_hz`]).
+#[cfg(not(target_arch = "wasm32"))]
+struct Queue {
+    left: Mutex<Vec<(usize, Option<f64>)>>,
+    /// The base level's cut-off
+    /// ([`ModalFacts::base_cutoff_hz`](crate::analyses::passage::ModalFacts::base_cutoff_hz)).
+    base: f64,
+    /// Whether the highest level has been built ([`sweep::prepare`]).
+    prepared: AtomicBool,
+}
+
+/// What a curve thread does next.
+#[cfg(not(target_arch = "wasm32"))]
+enum Next {
+    /// The case of this index.
+    Case(usize),
+    /// Wait for the highest level: every case left needs a level above the base.
+    Wait,
+    /// Nothing: every case has been taken.
+    Done,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Queue {
+    fn new(variant: &Variant, axles: Option<&[Axle]>, cases: &[Point]) -> Self {
+        let left = cases
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (k, sweep::cutoff_hz(variant, &p.case(), axles)))
+            .collect();
+        Self {
+            left: Mutex::new(left),
+            base: variant.facts.base_cutoff_hz(),
+            prepared: AtomicBool::new(false),
+        }
+    }
+
+    /// The first case left in the curves' order that can run now: on the full model or
+    /// the base level (built by its first case), or on any level once the highest is
+    /// built; a case above the base before it would run Lanczos of its own.
+    fn next(&self) -> Next {
+        let mut left = self.left.lock().unwrap_or_else(|e| e.into_inner());
+        if left.is_empty() {
+            return Next::Done;
+        }
+        let prepared = self.prepared.load(Ordering::Acquire);
+        match left
+            .iter()
+            .position(|(_, cutoff)| prepared || cutoff.is_none_or(|c| c <= self.base))
+        {
+            Some(at) => Next::Case(left.remove(at).0),
+            None => Next::Wait,
+        }
+    }
+}
+
 impl Drop for Curves {
     fn drop(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
@@ -347,6 +419,32 @@ mod tests {
         // Coarse first: the first 8 speeds span the range.
         let first: Vec<usize> = o.iter().step_by(4).take(8).map(|c| c.0).collect();
         assert!(first.iter().any(|&s| s < 10) && first.iter().any(|&s| s > 40));
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_queue_runs_the_base_level_first_and_the_rest_once_the_highest_is_built() {
+        let queue = Queue {
+            left: Mutex::new(vec![
+                (0, Some(9.5)),
+                (1, Some(4.75)),
+                (2, None),
+                (3, Some(19.0)),
+            ]),
+            base: 4.75,
+            prepared: AtomicBool::new(false),
+        };
+        let next = || match queue.next() {
+            Next::Case(k) => Some(k),
+            Next::Wait => None,
+            Next::Done => Some(usize::MAX),
+        };
+        assert_eq!((next(), next(), next()), (Some(1), Some(2), None));
+        queue.prepared.store(true, Ordering::Release);
+        assert_eq!(
+            (next(), next(), next()),
+            (Some(0), Some(3), Some(usize::MAX))
+        );
     }
 
     #[test]
