@@ -204,10 +204,12 @@ impl Curves {
     /// A thread for every core but one (the passage and the UI keep theirs), at least
     /// two (on two cores the passage thread sleeps between its steps at playback rates,
     /// and a frame of the UI is short), each running the next case [`Queue`] gives it
-    /// until none is left or the curves are dropped. The first builds the highest reduced
-    /// model the curves need before it takes a case, so that the levels between are
-    /// restricted from it rather than each run Lanczos (a failure is the cases' own to
-    /// report), while the others run the cases on the base level.
+    /// until none is left or the curves are dropped. The first, once the base level is
+    /// built (the first points' level: whichever thread asks first builds it, the others
+    /// wait, so that nothing competes with it), builds the highest reduced model the
+    /// curves need before it takes a case, so that the levels between are restricted from
+    /// it rather than each run Lanczos (a failure is the cases' own to report), while the
+    /// others run the cases on the base level.
     #[cfg(not(target_arch = "wasm32"))]
     fn threads(variant: Variant, axles: Option<Vec<Axle>>, cases: Vec<Point>) -> Job {
         let cancel = Arc::new(AtomicBool::new(false));
@@ -230,6 +232,7 @@ impl Curves {
                         queue.prepared.store(true, Ordering::Release);
                     };
                     if i == 0 {
+                        let _ = variant.facts.reduced(&variant.bridge, queue.base);
                         prepare();
                     }
                     while !stop() {
