@@ -80,10 +80,6 @@ fn ratio(dynamic: f64, reference: f64) -> Option<f64> {
     (reference > 0.0 && reference > 1e-12 * dynamic).then(|| dynamic / reference)
 }
 
-fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
-    samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
-}
-
 fn field_max(v: &[f64]) -> f64 {
     v.iter().map(|x| x.abs()).fold(0.0, f64::max)
 }
@@ -126,33 +122,93 @@ fn largest(dafs: &[Option<f64>]) -> Option<f64> {
     dafs.iter().flatten().copied().reduce(f64::max)
 }
 
-/// The DAFs of a run against its quasi-static reference. `dead_hanger` holds the dead-load
-/// force of every hanger.
-pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Dafs {
-    let scalar = |f: &dyn Fn(&Sample) -> f64| ratio(max_abs(dynamic, f), max_abs(reference, f));
-    let dn = |s: &Sample| {
-        s.hanger_n
-            .iter()
-            .zip(dead_hanger)
-            .map(|(n, d)| (n - d).abs())
-            .fold(0.0, f64::max)
-    };
-    let hangers = |offset: &dyn Fn(usize) -> f64| {
-        largest(&per_station(dynamic, reference, |s| &s.hanger_n, offset))
-    };
-    Dafs {
-        girder_u3_050: scalar(&|s| s.girder_u3_050),
-        girder_u3_075: scalar(&|s| s.girder_u3_075),
-        arch_u3_crown: scalar(&|s| s.arch_u3_crown),
-        girder_m2_max: scalar(&|s| field_max(&s.girder_m2)),
-        girder_n_max: scalar(&|s| field_max(&s.girder_n)),
-        arch_m2_max: scalar(&|s| field_max(&s.arch_m2)),
-        arch_n_max: scalar(&|s| field_max(&s.arch_n)),
-        hanger_n_max: scalar(&|s| field_max(&s.hanger_n)),
-        hanger_dn_max: scalar(&dn),
-        hanger_n_per_hanger_max: hangers(&|_| 0.0),
-        hanger_dn_per_hanger_max: hangers(&|i| dead_hanger[i]),
+/// The largest absolute values, over the samples of a passage or over the load positions
+/// of its quasi-static reference, of every response a DAF of [`Dafs`] compares: each DAF
+/// is the ratio of a passage's peak to its reference's (paper eq. 9), so a reference's
+/// peaks serve every speed of its load.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Peaks {
+    /// Girder |U3| at X1/L = 0.5, m.
+    pub girder_u3_050: f64,
+    /// Girder |U3| at X1/L = 0.75, m.
+    pub girder_u3_075: f64,
+    /// Arch crown |U3|, m.
+    pub arch_u3_crown: f64,
+    /// Girder |M2| anywhere, N m.
+    pub girder_m2: f64,
+    /// Girder |N| (live) anywhere, N.
+    pub girder_n: f64,
+    /// Rib |M2| anywhere, N m.
+    pub arch_m2: f64,
+    /// Rib |N| (live) anywhere, N.
+    pub arch_n: f64,
+    /// Hanger |N| (total) anywhere, N.
+    pub hanger_n: f64,
+    /// Hanger |ΔN| (live) anywhere, N.
+    pub hanger_dn: f64,
+    /// Every hanger's own |N|, N.
+    pub hanger_n_each: Vec<f64>,
+    /// Every hanger's own |ΔN|, N.
+    pub hanger_dn_each: Vec<f64>,
+}
+
+impl Peaks {
+    /// The peaks of `samples` (one pass over them), `dead_hanger` the dead-load force of
+    /// every hanger.
+    pub fn of(samples: &[Sample], dead_hanger: &[f64]) -> Self {
+        let hangers = samples.first().map_or(0, |s| s.hanger_n.len());
+        let mut p = Self {
+            hanger_n_each: vec![0.0; hangers],
+            hanger_dn_each: vec![0.0; hangers],
+            ..Self::default()
+        };
+        for s in samples {
+            p.girder_u3_050 = p.girder_u3_050.max(s.girder_u3_050.abs());
+            p.girder_u3_075 = p.girder_u3_075.max(s.girder_u3_075.abs());
+            p.arch_u3_crown = p.arch_u3_crown.max(s.arch_u3_crown.abs());
+            p.girder_m2 = p.girder_m2.max(field_max(&s.girder_m2));
+            p.girder_n = p.girder_n.max(field_max(&s.girder_n));
+            p.arch_m2 = p.arch_m2.max(field_max(&s.arch_m2));
+            p.arch_n = p.arch_n.max(field_max(&s.arch_n));
+            let each = p.hanger_n_each.iter_mut().zip(&mut p.hanger_dn_each);
+            for (((n, dn), force), dead) in each.zip(&s.hanger_n).zip(dead_hanger) {
+                let live = (force - dead).abs();
+                *n = n.max(force.abs());
+                *dn = dn.max(live);
+                p.hanger_n = p.hanger_n.max(force.abs());
+                p.hanger_dn = p.hanger_dn.max(live);
+            }
+        }
+        p
     }
+
+    /// The DAFs of these peaks (a passage's) against its quasi-static reference's.
+    pub fn dafs(&self, reference: &Self) -> Dafs {
+        let each = |d: &[f64], r: &[f64]| {
+            let dafs: Vec<Option<f64>> = d.iter().zip(r).map(|(d, r)| ratio(*d, *r)).collect();
+            largest(&dafs)
+        };
+        let r = reference;
+        Dafs {
+            girder_u3_050: ratio(self.girder_u3_050, r.girder_u3_050),
+            girder_u3_075: ratio(self.girder_u3_075, r.girder_u3_075),
+            arch_u3_crown: ratio(self.arch_u3_crown, r.arch_u3_crown),
+            girder_m2_max: ratio(self.girder_m2, r.girder_m2),
+            girder_n_max: ratio(self.girder_n, r.girder_n),
+            arch_m2_max: ratio(self.arch_m2, r.arch_m2),
+            arch_n_max: ratio(self.arch_n, r.arch_n),
+            hanger_n_max: ratio(self.hanger_n, r.hanger_n),
+            hanger_dn_max: ratio(self.hanger_dn, r.hanger_dn),
+            hanger_n_per_hanger_max: each(&self.hanger_n_each, &r.hanger_n_each),
+            hanger_dn_per_hanger_max: each(&self.hanger_dn_each, &r.hanger_dn_each),
+        }
+    }
+}
+
+/// The DAFs of a run against its quasi-static reference ([`Peaks::dafs`]). `dead_hanger`
+/// holds the dead-load force of every hanger.
+pub fn dafs(dynamic: &[Sample], reference: &[Sample], dead_hanger: &[f64]) -> Dafs {
+    Peaks::of(dynamic, dead_hanger).dafs(&Peaks::of(reference, dead_hanger))
 }
 
 /// The DAF of every node, element and hanger.

@@ -12,7 +12,7 @@
 //! train is solved once, at front positions every half girder element, not per speed.
 
 use super::bridge_code::{self, MarkedSpeed, Member, RealTrain};
-use super::dynamic_amplification::{self, Dafs};
+use super::dynamic_amplification::{Dafs, Peaks};
 use super::passage;
 use super::sweep::{CaseStatus, Variant};
 use crate::bridge::responses::Sample;
@@ -54,22 +54,14 @@ pub struct Maxima {
 }
 
 impl Maxima {
-    fn of(samples: &[Sample], dead_hanger: &[f64]) -> Self {
-        let field = |v: &[f64]| v.iter().map(|x| x.abs()).fold(0.0, f64::max);
-        let mut m = Self::default();
-        for s in samples {
-            m.girder_u3_mid_m = m.girder_u3_mid_m.max(s.girder_u3_050.abs());
-            m.girder_m2_nm = m.girder_m2_nm.max(field(&s.girder_m2));
-            m.arch_m2_nm = m.arch_m2_nm.max(field(&s.arch_m2));
-            let dn = s
-                .hanger_n
-                .iter()
-                .zip(dead_hanger)
-                .map(|(n, d)| (n - d).abs())
-                .fold(0.0, f64::max);
-            m.hanger_dn_n = m.hanger_dn_n.max(dn);
+    /// The maxima among a passage's peaks.
+    fn of(peaks: &Peaks) -> Self {
+        Self {
+            girder_u3_mid_m: peaks.girder_u3_050,
+            girder_m2_nm: peaks.girder_m2,
+            arch_m2_nm: peaks.arch_m2,
+            hanger_dn_n: peaks.hanger_dn,
         }
-        m
     }
 
     /// The value for a member's check: girder M2, rib M2, hanger ΔN.
@@ -244,13 +236,13 @@ fn point_settings(
 }
 
 /// One linearised passage of a train at `speed` m/s with the spec's model and method, and
-/// its evaluation against the train's static passage `reference`.
+/// its evaluation against the peaks `reference` of the train's static passage.
 pub fn run_point(
     variant: &Variant,
     train: &Train,
     speed: f64,
     spec: &EnvelopeSpec,
-    reference: &[Sample],
+    reference: &Peaks,
     band_hz: f64,
     cancel: &dyn Fn() -> bool,
 ) -> Result<Point, Error> {
@@ -277,12 +269,8 @@ pub fn run_point(
                 .iter()
                 .fold(filtered, |m, a| m.max(a.abs()));
         }
-        (
-            dynamic_amplification::dafs(history, reference, dead),
-            Maxima::of(history, dead),
-            filtered,
-            raw,
-        )
+        let peaks = Peaks::of(history, dead);
+        (peaks.dafs(reference), Maxima::of(&peaks), filtered, raw)
     } else {
         (Dafs::default(), Maxima::default(), f64::NAN, f64::NAN)
     };
@@ -372,7 +360,7 @@ pub fn run(
 
 /// The points of the trains `trains` (indices into the spec's) at every speed, trains in
 /// that order, speeds ascending, in parallel (rayon): each train's static reference
-/// passage once, then its passages.
+/// passage and its peaks once, then its passages.
 pub fn run_points(
     variant: &Variant,
     spec: &EnvelopeSpec,
@@ -390,9 +378,13 @@ pub fn run_points(
         .map(|&(t, v)| point_settings(variant, &spec.trains[trains[t]], v, spec))
         .collect();
     variant.facts.prepare_reduced(&variant.bridge, &settings)?;
-    let references: Vec<Vec<Sample>> = trains
+    let dead = &variant.bridge.dead.hanger_forces;
+    let references: Vec<Peaks> = trains
         .par_iter()
-        .map(|&t| static_passage(variant, &spec.trains[t], spec.method))
+        .map(|&t| {
+            let passage = static_passage(variant, &spec.trains[t], spec.method)?;
+            Ok::<_, Error>(Peaks::of(&passage, dead))
+        })
         .collect::<Result<_, _>>()?;
     let results: Vec<Result<Point, Error>> = cases
         .par_iter()
@@ -431,10 +423,10 @@ pub fn assemble(
     // The code's factors and the static LM71 reference.
     let n0 = variant.facts.first_vertical_hz;
     let lm71 = Train::lm71_for_span(span, bridge.scenario.steel.gravity)?;
-    let lm71_static = Maxima::of(
+    let lm71_static = Maxima::of(&Peaks::of(
         &static_passage(variant, &lm71, spec.method)?,
         &bridge.dead.hanger_forces,
-    );
+    ));
     let members: Vec<MemberCode> = members(variant)
         .into_iter()
         .map(|m| {
