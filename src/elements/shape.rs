@@ -63,6 +63,36 @@ fn hermite(xi: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
     )
 }
 
+/// The local dofs of a bending deflection's Hermite cubics [H1, H2/ℓ, H3, H4/ℓ] with
+/// their scale and sign: v over v1 (1), θz1 (5), v2 (7), θz2 (11), θz = dv/dx.
+fn v_dofs(l: f64) -> [(usize, f64, f64); 4] {
+    [(1, 1.0, 1.0), (5, l, 1.0), (7, 1.0, 1.0), (11, l, 1.0)]
+}
+
+/// The same for w: w1 (2), θy1 (4), w2 (8), θy2 (10), θy = -dw/dx.
+fn w_dofs(l: f64) -> [(usize, f64, f64); 4] {
+    [(2, 1.0, 1.0), (4, l, -1.0), (8, 1.0, 1.0), (10, l, -1.0)]
+}
+
+/// The row of a deflection's cubics `dofs` of values `h` (the Hermite cubics or a
+/// ξ-derivative of theirs) over `divisor` (ℓ to the derivative's order).
+fn hermite_row(dofs: [(usize, f64, f64); 4], h: [f64; 4], divisor: f64) -> Row12 {
+    let mut row = Row12::zeros();
+    for ((dof, scale, sign), h) in dofs.into_iter().zip(h) {
+        row[dof] = sign * scale * h / divisor;
+    }
+    row
+}
+
+/// A linear Lagrange row (u or φ, or its slope) with `values` on the dofs `first` and
+/// `first + 6` of the two nodes.
+fn lagrange_row(first: usize, values: [f64; 2]) -> Row12 {
+    let mut row = Row12::zeros();
+    row[first] = values[0];
+    row[first + 6] = values[1];
+    row
+}
+
 impl BeamShape {
     /// Evaluates every shape function at ξ on an element of length ℓ.
     pub fn at(xi: f64, length: f64) -> Self {
@@ -70,43 +100,29 @@ impl BeamShape {
         let (h, hx, hxx) = hermite(xi);
         // Third ξ-derivatives of [H1, H2/ℓ, H3, H4/ℓ].
         let hxxx = [12.0, 6.0, -12.0, 6.0];
-        let mut s = Self {
-            u: Row12::zeros(),
-            u_x: Row12::zeros(),
-            v: Row12::zeros(),
-            v_x: Row12::zeros(),
-            v_xx: Row12::zeros(),
-            v_xxx: Row12::zeros(),
-            w: Row12::zeros(),
-            w_x: Row12::zeros(),
-            w_xx: Row12::zeros(),
-            phi: Row12::zeros(),
-            phi_x: Row12::zeros(),
-        };
-        s.u[0] = 1.0 - xi;
-        s.u[6] = xi;
-        s.u_x[0] = -1.0 / l;
-        s.u_x[6] = 1.0 / l;
-        s.phi[3] = 1.0 - xi;
-        s.phi[9] = xi;
-        s.phi_x[3] = -1.0 / l;
-        s.phi_x[9] = 1.0 / l;
-        // v: dofs v1 (1), θz1 (5), v2 (7), θz2 (11); θz = dv/dx.
-        // w: dofs w1 (2), θy1 (4), w2 (8), θy2 (10); θy = -dw/dx.
-        let v_dofs = [(1, 1.0, 1.0), (5, l, 1.0), (7, 1.0, 1.0), (11, l, 1.0)];
-        let w_dofs = [(2, 1.0, 1.0), (4, l, -1.0), (8, 1.0, 1.0), (10, l, -1.0)];
-        for a in 0..4 {
-            let (dof, scale, sign) = v_dofs[a];
-            s.v[dof] = sign * scale * h[a];
-            s.v_x[dof] = sign * scale * hx[a] / l;
-            s.v_xx[dof] = sign * scale * hxx[a] / (l * l);
-            s.v_xxx[dof] = sign * scale * hxxx[a] / (l * l * l);
-            let (dof, scale, sign) = w_dofs[a];
-            s.w[dof] = sign * scale * h[a];
-            s.w_x[dof] = sign * scale * hx[a] / l;
-            s.w_xx[dof] = sign * scale * hxx[a] / (l * l);
+        let (v, w) = (v_dofs(l), w_dofs(l));
+        Self {
+            u: lagrange_row(0, [1.0 - xi, xi]),
+            u_x: lagrange_row(0, [-1.0 / l, 1.0 / l]),
+            v: hermite_row(v, h, 1.0),
+            v_x: hermite_row(v, hx, l),
+            v_xx: hermite_row(v, hxx, l * l),
+            v_xxx: hermite_row(v, hxxx, l * l * l),
+            w: hermite_row(w, h, 1.0),
+            w_x: hermite_row(w, hx, l),
+            w_xx: hermite_row(w, hxx, l * l),
+            phi: lagrange_row(3, [1.0 - xi, xi]),
+            phi_x: lagrange_row(3, [-1.0 / l, 1.0 / l]),
         }
-        s
+    }
+
+    /// The deflection w and the twist φ alone at ξ on an element of length ℓ (what a
+    /// vertical force on an eccentric line loads): [`Self::at`]'s `w` and `phi`.
+    pub fn deflection_at(xi: f64, length: f64) -> (Row12, Row12) {
+        (
+            hermite_row(w_dofs(length), hermite(xi).0, 1.0),
+            lagrange_row(3, [1.0 - xi, xi]),
+        )
     }
 }
 

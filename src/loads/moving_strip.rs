@@ -212,11 +212,17 @@ impl ElementLoad {
     }
 }
 
+/// The vertical track-line row Ū3 = w + e φ of the deflection `w` and twist `phi` rows
+/// ([`BeamShape::deflection_at`]): all a vertical force on the track line loads.
+pub fn vertical_track_row(w: &Row12, phi: &Row12, e: f64) -> Row12 {
+    w + e * phi
+}
+
 /// The three track-line rows Ū1 = u − e v', Ū2 = v, Ū3 = w + e φ and their first and
 /// second X1-derivatives, at one point of a girder element.
 pub fn track_rows(s: &BeamShape, e: f64) -> ([Row12; 3], [Row12; 3], [Row12; 3]) {
     (
-        [s.u - e * s.v_x, s.v, s.w + e * s.phi],
+        [s.u - e * s.v_x, s.v, vertical_track_row(&s.w, &s.phi, e)],
         [s.u_x - e * s.v_xx, s.v_x, s.w_x + e * s.phi_x],
         [-e * s.v_xxx, s.v_xx, s.w_xx],
     )

@@ -45,7 +45,7 @@ use crate::error::{Error, InputError, SolverError};
 use crate::loads::MovingLoad;
 use crate::loads::axle_train::AxleTrain;
 use crate::loads::moving_strip::MovingStrip;
-use crate::loads::moving_strip::track_rows;
+use crate::loads::moving_strip::{track_rows, vertical_track_row};
 use crate::model::Model;
 use crate::model::symmetry::Mirror;
 use crate::numerics::eigen::{self, Subspace, Wanted};
@@ -734,7 +734,8 @@ impl ReducedModel {
 
     /// What `load` does at time t, in the reduced model's terms; its modal force and its
     /// stations' test rows only where `modal` (the balance of a step needs them, the
-    /// column forces of the static correction do not).
+    /// column forces of the static correction do not), its weight's column forces only
+    /// where not.
     fn loading(&self, load: &MovingLoad, t: f64, modal: bool) -> Loading {
         let r = self.len();
         let mut out = Loading {
@@ -772,9 +773,10 @@ impl ReducedModel {
                     if modal {
                         out.force -=
                             s.weight * (&self.sums.weight[last] - &self.sums.weight[first]);
+                    } else {
+                        out.weight.whole = first..last;
+                        out.weight.per_metre = -s.weight;
                     }
-                    out.weight.whole = first..last;
-                    out.weight.per_metre = -s.weight;
                 }
                 out.factors = [
                     if tm.inertia { lambda } else { 0.0 },
@@ -848,6 +850,10 @@ impl ReducedModel {
         let front = train.speed * t;
         let span = self.track.last().map_or(0.0, |t| t.x0 + t.length);
         let (c, tm) = (train.speed, train.terms);
+        if !out.modal && tm.gravity {
+            // The axles load at most every weight column.
+            out.weight.local.reserve(self.weight_columns);
+        }
         for axle in &train.axles {
             let x = front - axle.position;
             if !(0.0..=span).contains(&x) {
@@ -870,11 +876,18 @@ impl ReducedModel {
         }
     }
 
-    /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`: its weight to the force, and its moving-mass terms as
-    /// rank-one stations (one per direction the modes move in).
+    /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`:
+    /// its weight to the modal force where [`Loading::modal`], else to the columns, and its
+    /// moving-mass terms as rank-one stations (one per direction the modes move in). The
+    /// track rows are formed only where the columns or the stations need them (a moving
+    /// force's modal weight needs none), its vertical row alone where they need no other.
     fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
-        let (n, _, _) = track_rows(&BeamShape::at(xi, t.length), self.eccentricity);
+        let e = self.eccentricity;
+        let moves = [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
+            .iter()
+            .any(|x| *x != 0.0);
+        let rows = moves.then(|| track_rows(&BeamShape::at(xi, t.length), e).0);
         let powers = cubic_powers(xi, t.length);
         // Σ_d factor_d Φ̄^(d) in the cubic's coefficients: the powers' coefficients combined.
         let combine = |terms: &[(usize, f64)]| {
@@ -893,21 +906,26 @@ impl ReducedModel {
                     &t.cubics[2],
                     combine(&[(0, -w.weight)]),
                 );
-            }
-            // Nonzero on the weight's columns only (the first ones).
-            for (c, row) in &t.columns {
-                let f = row.dot(&n[2]);
-                if f != 0.0 {
-                    out.weight.add_local(*c, -w.weight * f);
+            } else {
+                let vertical = rows.map_or_else(
+                    || {
+                        let (w, phi) = BeamShape::deflection_at(xi, t.length);
+                        vertical_track_row(&w, &phi, e)
+                    },
+                    |n| n[2],
+                );
+                // Nonzero on the weight's columns only (the first ones).
+                for (c, row) in &t.columns {
+                    let f = row.dot(&vertical);
+                    if f != 0.0 {
+                        out.weight.add_local(*c, -w.weight * f);
+                    }
                 }
             }
         }
-        if [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
-            .iter()
-            .all(|x| *x == 0.0)
-        {
+        let Some(n) = rows else {
             return;
-        }
+        };
         let coefficients = [
             combine(&[(0, 1.0)]),
             combine(&[(0, w.mass)]),
@@ -1324,7 +1342,8 @@ impl ColumnForce {
     /// Adds `force` on column `c` to its own columns (one entry per column: a strip's
     /// Gauss points load the same few columns).
     fn add_local(&mut self, c: usize, force: f64) {
-        match self.local.iter_mut().find(|(k, _)| *k == c) {
+        // From the last: consecutive points load the same few columns.
+        match self.local.iter_mut().rev().find(|(k, _)| *k == c) {
             Some((_, f)) => *f += force,
             None => self.local.push((c, force)),
         }
@@ -1413,7 +1432,8 @@ fn apply_forces(
 /// The load at one instant on the reduced model.
 #[derive(Debug, Clone)]
 struct Loading {
-    /// Whether [`Self::force`] and the stations' a rows are formed (zero where not).
+    /// Whether [`Self::force`] and the stations' a rows are formed (zero where not), or
+    /// [`Self::weight`] (none where not).
     modal: bool,
     /// Φᵀ F of its weight.
     force: DVector<f64>,
