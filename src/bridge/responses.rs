@@ -472,13 +472,12 @@ impl Probes {
             .map(|(&(e, dead), live)| {
                 let el = &model.cables[e];
                 let total = dead + cable::Vec6::from_column_slice(live);
-                cable::response(
+                cable::axial_force(
                     &el.section,
                     &el.chord,
                     dead_state.prestress[el.hanger],
                     &total,
                 )
-                .axial_force
             })
             .collect();
         Sample {

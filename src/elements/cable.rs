@@ -42,11 +42,8 @@ pub struct CableResponse {
 /// Response at the displacement `u = [u1, u2]`, with the initial chord `chord` = X2 − X1
 /// and initial stress `s0` (Pa).
 pub fn response(section: &CableSection, chord: &Vector3<f64>, s0: f64, u: &Vec6) -> CableResponse {
-    let l0 = chord.norm();
-    let du = Vector3::new(u[3] - u[0], u[4] - u[1], u[5] - u[2]);
-    let x = chord + du;
-    let strain = (x.dot(&x) - l0 * l0) / (2.0 * l0 * l0);
-    let stress = s0 + section.e * strain;
+    let stretch = Stretch::of(section, chord, s0, u);
+    let Stretch { l0, x, stress } = stretch;
     let mut b = Vec6::zeros();
     b.fixed_rows_mut::<3>(0).copy_from(&(-x));
     b.fixed_rows_mut::<3>(3).copy_from(&x);
@@ -62,7 +59,40 @@ pub fn response(section: &CableSection, chord: &Vector3<f64>, s0: f64, u: &Vec6)
         tangent: (section.e * a / (l0 * l0 * l0)) * b * b.transpose()
             + (a * stress / l0) * stress_part,
         force_per_prestress: (a / l0) * b,
-        axial_force: stress * a * x.norm() / l0,
+        axial_force: stretch.axial_force(section),
+    }
+}
+
+/// The axial force N alone of [`response`] (a hanger's recorded force).
+pub fn axial_force(section: &CableSection, chord: &Vector3<f64>, s0: f64, u: &Vec6) -> f64 {
+    Stretch::of(section, chord, s0, u).axial_force(section)
+}
+
+/// The initial length ℓ0, the current chord x and the stress S at the displacement
+/// `u = [u1, u2]` (module docs).
+#[derive(Debug, Clone, Copy)]
+struct Stretch {
+    l0: f64,
+    x: Vector3<f64>,
+    stress: f64,
+}
+
+impl Stretch {
+    fn of(section: &CableSection, chord: &Vector3<f64>, s0: f64, u: &Vec6) -> Self {
+        let l0 = chord.norm();
+        let du = Vector3::new(u[3] - u[0], u[4] - u[1], u[5] - u[2]);
+        let x = chord + du;
+        let strain = (x.dot(&x) - l0 * l0) / (2.0 * l0 * l0);
+        Self {
+            l0,
+            x,
+            stress: s0 + section.e * strain,
+        }
+    }
+
+    /// N = S A ℓ/ℓ0.
+    fn axial_force(&self, section: &CableSection) -> f64 {
+        self.stress * section.area * self.x.norm() / self.l0
     }
 }
 
