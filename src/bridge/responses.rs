@@ -260,16 +260,31 @@ impl Chain {
         self.nodes + AXIAL_ROWS * self.elements.len()
     }
 
-    /// M2 at the nodes and the live axial force of every element, from the chain's rows.
-    fn forces(&self, rows: &[f64], beam_axial: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let (m2, axial) = rows.split_at(self.nodes);
-        let n = self
-            .elements
-            .iter()
-            .zip(axial.chunks_exact(AXIAL_ROWS))
-            .map(|(f, r)| f.live_axial_force(r, beam_axial[f.element]))
-            .collect();
-        (m2.to_vec(), n)
+    /// Appends M2 at the nodes and the live axial force of every element, from the chain's
+    /// rows, to `m2` and `n`.
+    fn add_forces(&self, rows: &[f64], beam_axial: &[f64], m2: &mut Vec<f64>, n: &mut Vec<f64>) {
+        let (nodal, axial) = rows.split_at(self.nodes);
+        m2.extend_from_slice(nodal);
+        n.extend(
+            self.elements
+                .iter()
+                .zip(axial.chunks_exact(AXIAL_ROWS))
+                .map(|(f, r)| f.live_axial_force(r, beam_axial[f.element])),
+        );
+    }
+
+    /// [`Self::add_forces`] of `chains` one after the other (`rows` theirs in order), into
+    /// vectors of their size.
+    fn forces(chains: &[Self], rows: &[f64], beam_axial: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mut m2 = Vec::with_capacity(chains.iter().map(|c| c.nodes).sum());
+        let mut n = Vec::with_capacity(chains.iter().map(|c| c.elements.len()).sum());
+        let mut rest = rows;
+        for chain in chains {
+            let (own, after) = rest.split_at(chain.rows());
+            chain.add_forces(own, beam_axial, &mut m2, &mut n);
+            rest = after;
+        }
+        (m2, n)
     }
 }
 
@@ -454,17 +469,11 @@ impl Probes {
         front: f64,
     ) -> Sample {
         let beam_axial = &dead_state.solution.state.beam_axial;
-        let (girder_rows, mut rest) = d[self.scalar_rows()..].split_at(self.girder.rows());
-        let (girder_m2, girder_n) = self.girder.forces(girder_rows, beam_axial);
-        let (mut arch_m2, mut arch_n) = (Vec::new(), Vec::new());
-        for rib in &self.ribs {
-            let (rows, after) = rest.split_at(rib.rows());
-            let (m2, n) = rib.forces(rows, beam_axial);
-            arch_m2.extend(m2);
-            arch_n.extend(n);
-            rest = after;
-        }
-        let hanger_rows = rest;
+        let (girder_rows, rest) = d[self.scalar_rows()..].split_at(self.girder.rows());
+        let girder = std::slice::from_ref(&self.girder);
+        let (girder_m2, girder_n) = Chain::forces(girder, girder_rows, beam_axial);
+        let (rib_rows, hanger_rows) = rest.split_at(self.ribs.iter().map(Chain::rows).sum());
+        let (arch_m2, arch_n) = Chain::forces(&self.ribs, rib_rows, beam_axial);
         let hanger_n = self
             .hangers
             .iter()
