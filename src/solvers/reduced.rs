@@ -97,7 +97,11 @@ pub const TRACK_PARTICIPATION: f64 = 1e-12;
 /// The block of steps recorded together: [`ReducedTransient`] integrates the modal
 /// coordinates step by step (they need nothing else), and recovers the responses of up
 /// to this many steps at once, as dense matrix products, before recording them in order.
-pub const RECOVERY_BLOCK: usize = 32;
+/// Each product packs its response matrix (about 1.6 MB on paper-300) afresh, so a
+/// longer block spreads that over more steps: `envelope --trains hslm-a --kmh
+/// 150:420:5` spent 38 % of its time in the products with blocks of 32 steps, and about
+/// 10 % less CPU time in all with 128 (a passage there is 100 to 320 steps).
+pub const RECOVERY_BLOCK: usize = 128;
 
 /// [`CROSSING_MULTIPLE`] for a strip with the convective ∂λ/∂t point terms at its ends
 /// (NSA), whose jumps respond higher still. Measured on paper-300, whole-span strip,
