@@ -97,7 +97,12 @@ fn per_station(
         station_max(dynamic, count, &f, &offset),
         station_max(reference, count, &f, &offset),
     );
-    d.into_iter().zip(r).map(|(d, r)| ratio(d, r)).collect()
+    ratios(&d, &r)
+}
+
+/// The DAF of every station: its dynamic peak `d_i` over its reference's `r_i`.
+fn ratios(d: &[f64], r: &[f64]) -> Vec<Option<f64>> {
+    d.iter().zip(r).map(|(d, r)| ratio(*d, *r)).collect()
 }
 
 /// max over `samples` of |X_i − offset_i| for each of the `count` stations of field `f`.
@@ -184,10 +189,7 @@ impl Peaks {
 
     /// The DAFs of these peaks (a passage's) against its quasi-static reference's.
     pub fn dafs(&self, reference: &Self) -> Dafs {
-        let each = |d: &[f64], r: &[f64]| {
-            let dafs: Vec<Option<f64>> = d.iter().zip(r).map(|(d, r)| ratio(*d, *r)).collect();
-            largest(&dafs)
-        };
+        let each = |d: &[f64], r: &[f64]| largest(&ratios(d, r));
         let r = reference;
         Dafs {
             girder_u3_050: ratio(self.girder_u3_050, r.girder_u3_050),
