@@ -1,4 +1,5 @@
-//! The window's large opaque rectangles (the panels' backgrounds, the plots' frames) filled
+//! The window's large plain rectangles (the panels' backgrounds, the plots' frames, the
+//! translucent legends) filled
 //! by [`FillPipeline`] instead of egui's shader, which costs about 73 CPU-ns a pixel on
 //! lavapipe (see [`crate::render::fill`]): an egui plugin rewrites each frame's shapes
 //! before they are tessellated. Each such rectangle becomes a plain fill of its inside
@@ -15,7 +16,7 @@ use eframe::epaint::ClippedShape;
 /// egui's: a paint callback breaks egui's batch of meshes).
 const MIN_FILL_PIXELS: f32 = 4096.0;
 
-/// A plain opaque fill of the paint callback's viewport.
+/// A plain fill of the paint callback's viewport, opaque or translucent.
 struct FillCallback {
     fill: Color32,
 }
@@ -28,23 +29,29 @@ impl egui_wgpu::CallbackTrait for FillCallback {
         resources: &egui_wgpu::CallbackResources,
     ) {
         if let Some(p) = resources.get::<FillPipeline>() {
-            // egui's own decoding of its sRGB colours for an sRGB target, as its shader does.
-            let [r, g, b, _] = if p.is_srgb() {
-                egui::Rgba::from(self.fill).to_array()
+            // The premultiplied colour; for an sRGB target decoded as egui's shader decodes
+            // it, channel by channel, alpha kept.
+            let gamma = self.fill.to_normalized_gamma_f32();
+            let rgba = if p.is_srgb() {
+                let [r, g, b, _] = self
+                    .fill
+                    .to_array()
+                    .map(egui::ecolor::linear_f32_from_gamma_u8);
+                [r, g, b, gamma[3]]
             } else {
-                self.fill.to_normalized_gamma_f32()
+                gamma
             };
-            p.paint(pass, [r, g, b]);
+            p.paint(pass, rgba);
         }
     }
 }
 
-/// The egui plugin that splits the large opaque rectangles of each frame's output.
+/// The egui plugin that splits the large plain rectangles of each frame's output.
 struct OpaqueFills;
 
 impl egui::Plugin for OpaqueFills {
     fn debug_name(&self) -> &'static str {
-        "tiedarch opaque fills"
+        "tiedarch plain fills"
     }
 
     fn output_hook(&mut self, _ctx: &egui::Context, output: &mut egui::FullOutput) {
@@ -65,7 +72,7 @@ pub fn install(cc: &eframe::CreationContext<'_>) -> bool {
     true
 }
 
-/// The shapes in the same order, each large opaque rectangle split (nested lists
+/// The shapes in the same order, each large plain rectangle split (nested lists
 /// flattened, as the tessellator would walk them).
 pub fn split_fills(shapes: Vec<ClippedShape>, pixels_per_point: f32) -> Vec<ClippedShape> {
     let mut out = Vec::with_capacity(shapes.len());
@@ -110,11 +117,11 @@ fn push(out: &mut Vec<ClippedShape>, clip: Rect, shape: Shape, ppp: f32) {
     }
 }
 
-/// The part of `r` inside `clip` that egui paints in its plain opaque fill colour, in
-/// whole physical pixels; None for a translucent, blurred, textured or turned rectangle,
+/// The part of `r` inside `clip` that egui paints in its plain fill colour, in
+/// whole physical pixels; None for a transparent, blurred, textured or turned rectangle,
 /// or one whose inside is under [`MIN_FILL_PIXELS`].
 fn inside(r: &epaint::RectShape, clip: Rect, ppp: f32) -> Option<Rect> {
-    let plain = r.fill.a() == 255 && r.blur_width == 0.0 && r.brush.is_none() && r.angle == 0.0;
+    let plain = r.blur_width == 0.0 && r.brush.is_none() && r.angle == 0.0;
     if !plain || r.fill == Color32::TRANSPARENT {
         return None;
     }
@@ -150,43 +157,48 @@ mod tests {
     }
 
     #[test]
-    fn a_large_opaque_rectangle_becomes_a_fill_of_its_inside_and_itself_around_it() {
-        let r = Rect::from_min_max(egui::pos2(10.3, 20.0), egui::pos2(410.0, 220.6));
-        let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.0, 600.0));
-        let fill = Color32::from_gray(27);
-        let out = split_fills(vec![ClippedShape::new(clip, rect(r, 2, fill))], 1.0);
-        // The inside reaches the clip's right edge: no band there.
-        assert_eq!(out.len(), 4);
-        let Shape::Callback(cb) = &out[0].shape else {
-            panic!("{:?}", out[0].shape)
-        };
-        // Whole pixels, clear of the radius, the stroke and the edge; inside the clip.
-        assert_eq!(
-            cb.rect,
-            Rect::from_min_max(egui::pos2(15.0, 25.0), egui::pos2(300.0, 216.0))
-        );
-        assert_eq!(out[0].clip_rect, cb.rect);
-        // The bands tile the clip around the inside, each the rectangle as it was.
-        let area: f32 = out.iter().map(|s| s.clip_rect.area()).sum();
-        assert!((area - clip.area()).abs() < 1e-3, "{area}");
-        for s in &out[1..] {
-            assert_eq!(s.shape, rect(r, 2, fill));
-            assert!(!s.clip_rect.intersects(cb.rect.shrink(1e-3)));
+    fn a_large_plain_rectangle_becomes_a_fill_of_its_inside_and_itself_around_it() {
+        // Opaque (a panel) and translucent (a legend) alike.
+        for fill in [Color32::from_gray(27), Color32::from_black_alpha(160)] {
+            let r = Rect::from_min_max(egui::pos2(10.3, 20.0), egui::pos2(410.0, 220.6));
+            let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.0, 600.0));
+            let out = split_fills(vec![ClippedShape::new(clip, rect(r, 2, fill))], 1.0);
+            // The inside reaches the clip's right edge: no band there.
+            assert_eq!(out.len(), 4);
+            let Shape::Callback(cb) = &out[0].shape else {
+                panic!("{:?}", out[0].shape)
+            };
+            // Whole pixels, clear of the radius, the stroke and the edge; inside the clip.
+            assert_eq!(
+                cb.rect,
+                Rect::from_min_max(egui::pos2(15.0, 25.0), egui::pos2(300.0, 216.0))
+            );
+            assert_eq!(out[0].clip_rect, cb.rect);
+            // The bands tile the clip around the inside, each the rectangle as it was.
+            let area: f32 = out.iter().map(|s| s.clip_rect.area()).sum();
+            assert!((area - clip.area()).abs() < 1e-3, "{area}");
+            for s in &out[1..] {
+                assert_eq!(s.shape, rect(r, 2, fill));
+                assert!(!s.clip_rect.intersects(cb.rect.shrink(1e-3)));
+            }
         }
     }
 
     #[test]
-    fn small_translucent_and_nested_shapes_stay_egui_s_in_their_order() {
+    fn small_blurred_and_nested_shapes_stay_egui_s_in_their_order() {
         let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(800.0, 600.0));
         let small = rect(
             Rect::from_min_size(egui::pos2(5.0, 5.0), egui::vec2(60.0, 20.0)),
             2,
             Color32::RED,
         );
-        let translucent = rect(
-            Rect::from_min_size(egui::pos2(5.0, 50.0), egui::vec2(400.0, 300.0)),
-            0,
-            Color32::from_black_alpha(160),
+        let blurred = Shape::Rect(
+            epaint::RectShape::filled(
+                Rect::from_min_size(egui::pos2(5.0, 50.0), egui::vec2(400.0, 300.0)),
+                0,
+                Color32::from_black_alpha(160),
+            )
+            .with_blur_width(8.0),
         );
         let line = Shape::line_segment(
             [egui::pos2(0.0, 0.0), egui::pos2(9.0, 9.0)],
@@ -194,11 +206,11 @@ mod tests {
         );
         let nested = Shape::Vec(vec![
             small.clone(),
-            Shape::Vec(vec![translucent.clone(), line.clone()]),
+            Shape::Vec(vec![blurred.clone(), line.clone()]),
         ]);
         let out = split_fills(vec![ClippedShape::new(clip, nested)], 2.0);
         let shapes: Vec<&Shape> = out.iter().map(|s| &s.shape).collect();
-        assert_eq!(shapes, [&small, &translucent, &line]);
+        assert_eq!(shapes, [&small, &blurred, &line]);
         assert!(out.iter().all(|s| s.clip_rect == clip));
     }
 }
