@@ -20,6 +20,7 @@ use faer::linalg::evd::{
 };
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
+use std::ops::Range;
 
 /// Relative residual bound of an accepted Ritz value θ: |β_j s_ji| ≤ TOLERANCE · θ.
 pub const TOLERANCE: f64 = 1e-10;
@@ -351,29 +352,63 @@ fn orthogonalise(x: &mut [f64], basis: &[f64], m_basis: &[f64], n: usize) {
     if j == 0 {
         return;
     }
+    let (q, mq) = (
+        MatRef::from_column_major_slice(basis, n, j),
+        MatRef::from_column_major_slice(m_basis, n, j),
+    );
     let mut c = vec![0.0; j];
     for pass in 0..2 {
         let before = dot(x, x);
-        matmul(
-            MatMut::from_column_major_slice_mut(&mut c, j, 1),
-            Accum::Replace,
-            MatRef::from_column_major_slice(m_basis, n, j).transpose(),
-            MatRef::from_column_major_slice(x, n, 1),
-            1.0,
-            Par::Seq,
-        );
-        matmul(
-            MatMut::from_column_major_slice_mut(x, n, 1),
-            Accum::Add,
-            MatRef::from_column_major_slice(basis, n, j),
-            MatRef::from_column_major_slice(&c, j, 1),
-            -1.0,
-            Par::Seq,
-        );
+        in_halves(&mut c, basis.len(), |c, range| components(c, mq, x, range));
+        in_halves(x, basis.len(), |x, range| subtract(x, q, &c, range));
         if pass == 0 && dot(x, x) > 0.5 * before {
             return;
         }
     }
+}
+
+/// c = (MQ)ᵀ x on the basis vectors `range` of MQ.
+fn components(c: &mut [f64], m_basis: MatRef<'_, f64>, x: &[f64], range: Range<usize>) {
+    matmul(
+        MatMut::from_column_major_slice_mut(c, range.len(), 1),
+        Accum::Replace,
+        m_basis.subcols(range.start, range.len()).transpose(),
+        MatRef::from_column_major_slice(x, x.len(), 1),
+        1.0,
+        Par::Seq,
+    );
+}
+
+/// x −= Q c on the rows `range` of Q (x those rows).
+fn subtract(x: &mut [f64], basis: MatRef<'_, f64>, c: &[f64], range: Range<usize>) {
+    matmul(
+        MatMut::from_column_major_slice_mut(x, range.len(), 1),
+        Accum::Add,
+        basis.subrows(range.start, range.len()),
+        MatRef::from_column_major_slice(c, c.len(), 1),
+        -1.0,
+        Par::Seq,
+    );
+}
+
+/// Entries of a basis (n × j) above which [`orthogonalise`]'s products run in two halves
+/// side by side (rayon): about 2 MB, where a product takes longer than a thread's start.
+const PARALLEL_ENTRIES: usize = 1 << 18;
+
+/// `product(out, range)` on `out` whole, or, where the matrix it reads has more than
+/// [`PARALLEL_ENTRIES`] `entries`, on its two halves side by side, split at a multiple of
+/// 64 entries. Each entry of `out` is one row of the product, summed in the same order
+/// whichever range it falls in, so the result is the same to the bit (test
+/// `orthogonalising_in_halves_changes_no_bit`).
+fn in_halves(out: &mut [f64], entries: usize, product: impl Fn(&mut [f64], Range<usize>) + Sync) {
+    let len = out.len();
+    let half = (len / 2) & !63;
+    if entries <= PARALLEL_ENTRIES || half == 0 {
+        product(out, 0..len);
+        return;
+    }
+    let (a, b) = out.split_at_mut(half);
+    rayon::join(|| product(a, 0..half), || product(b, half..len));
 }
 
 /// The Ritz pairs of the Lanczos basis (its tridiagonal α, β and the residual's norm
@@ -481,6 +516,31 @@ mod tests {
     /// A fixed-fixed chain of 600 unit masses and unit springs has ω²_i = 2 (1 − cos(iπ/601)):
     /// its lowest 80 from a partially reorthogonalised run are those, M-orthonormal to
     /// semi-orthogonality, without a ghost copy, and most steps skip the full pass.
+    #[test]
+    fn orthogonalising_in_halves_changes_no_bit() {
+        // A basis of paper-300's mirrored size (4 073 equations), odd sizes, past the
+        // threshold: both products in halves side by side against whole.
+        let (n, j) = (4073, 301);
+        assert!(n * j > PARALLEL_ENTRIES);
+        let value = |i: usize| (i as f64 * 0.618_033_988_749).fract() - 0.5;
+        let basis: Vec<f64> = (0..n * j).map(value).collect();
+        let x: Vec<f64> = (0..n).map(|i| value(7 * i + 3)).collect();
+        let q = MatRef::from_column_major_slice(&basis, n, j);
+        let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+        let mut c = [vec![0.0; j], vec![0.0; j]];
+        for (c, entries) in c.iter_mut().zip([0, usize::MAX]) {
+            in_halves(c, entries, |c, range| components(c, q, &x, range));
+        }
+        assert_eq!(bits(&c[0]), bits(&c[1]));
+        assert!(c[0].iter().all(|v| v.abs() > 0.0));
+        let mut y = [x.clone(), x.clone()];
+        for (y, entries) in y.iter_mut().zip([0, usize::MAX]) {
+            in_halves(y, entries, |y, range| subtract(y, q, &c[0], range));
+        }
+        assert_eq!(bits(&y[0]), bits(&y[1]));
+        assert_ne!(bits(&y[0]), bits(&x));
+    }
+
     #[test]
     fn partial_reorthogonalisation_keeps_the_chain_modes_exact_and_orthonormal() {
         let n = 600;
