@@ -8,6 +8,7 @@
 //! pixels are the ones egui drew and egui's shader covers only the bands.
 
 use crate::render::fill::FillPipeline;
+use eframe::egui::emath::GuiRounding;
 use eframe::egui::{self, Color32, Rect, Shape, epaint};
 use eframe::egui_wgpu;
 use eframe::epaint::ClippedShape;
@@ -94,19 +95,21 @@ fn push(out: &mut Vec<ClippedShape>, clip: Rect, shape: Shape, ppp: f32) {
             }
         }
         Shape::Rect(r) => match inside(&r, clip, ppp) {
-            Some(inner) => {
+            Some(Inside { rect: inner, crisp }) => {
                 let fill =
                     egui_wgpu::Callback::new_paint_callback(inner, FillCallback { fill: r.fill });
                 out.push(ClippedShape::new(inner, fill));
                 let (l, t, rr, b) = (inner.left(), inner.top(), inner.right(), inner.bottom());
                 let (x0, y0, x1, y1) = (clip.left(), clip.top(), clip.right(), clip.bottom());
-                for band in [
+                // Top, bottom, left, right; none beyond a crisp edge (nothing of r there).
+                let bands = [
                     Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, t)),
                     Rect::from_min_max(egui::pos2(x0, b), egui::pos2(x1, y1)),
                     Rect::from_min_max(egui::pos2(x0, t), egui::pos2(l, b)),
                     Rect::from_min_max(egui::pos2(rr, t), egui::pos2(x1, b)),
-                ] {
-                    if band.is_positive() {
+                ];
+                for (band, crisp) in bands.into_iter().zip(crisp) {
+                    if band.is_positive() && !crisp {
                         out.push(ClippedShape::new(band, r.clone()));
                     }
                 }
@@ -117,29 +120,78 @@ fn push(out: &mut Vec<ClippedShape>, clip: Rect, shape: Shape, ppp: f32) {
     }
 }
 
-/// The part of `r` inside `clip` that egui paints in its plain fill colour, in
-/// whole physical pixels; None for a transparent, blurred, textured or turned rectangle,
-/// or one whose inside is under [`MIN_FILL_PIXELS`].
-fn inside(r: &epaint::RectShape, clip: Rect, ppp: f32) -> Option<Rect> {
+/// The part of a rectangle that egui paints in its plain fill colour, in whole physical
+/// pixels.
+struct Inside {
+    rect: Rect,
+    /// Its top, bottom, left and right edges where they are the rectangle's own crisp
+    /// edges ([`crisp_pixels`]): egui paints nothing of it beyond them.
+    crisp: [bool; 4],
+}
+
+/// The part of `r` inside `clip` that egui paints in its plain fill colour; None for a
+/// transparent, blurred, textured or turned rectangle, or one whose inside is under
+/// [`MIN_FILL_PIXELS`].
+fn inside(r: &epaint::RectShape, clip: Rect, ppp: f32) -> Option<Inside> {
     let plain = r.blur_width == 0.0 && r.brush.is_none() && r.angle == 0.0;
     if !plain || r.fill == Color32::TRANSPARENT {
         return None;
     }
-    let stroke = match r.stroke_kind {
-        epaint::StrokeKind::Inside => r.stroke.width,
-        epaint::StrokeKind::Middle => 0.5 * r.stroke.width,
-        epaint::StrokeKind::Outside => 0.0,
+    let crisp = crisp_pixels(r, ppp);
+    let inner = match crisp {
+        Some(pixels) => pixels.intersect(clip),
+        None => {
+            let stroke = match r.stroke_kind {
+                epaint::StrokeKind::Inside => r.stroke.width,
+                epaint::StrokeKind::Middle => 0.5 * r.stroke.width,
+                epaint::StrokeKind::Outside => 0.0,
+            };
+            // Corners, stroke, and a pixel and a half for egui's rounding of the edge to
+            // pixels (half a pixel) and its anti-aliased edge (half a pixel inwards).
+            let c = r.corner_radius;
+            let margin = f32::from(c.nw.max(c.ne).max(c.sw).max(c.se)) + stroke + 1.5 / ppp;
+            r.rect.shrink(margin).intersect(clip)
+        }
     };
-    // Corners, stroke, and a pixel and a half for egui's rounding of the edge to pixels
-    // (half a pixel) and its anti-aliased edge (half a pixel inwards).
-    let c = r.corner_radius;
-    let margin = f32::from(c.nw.max(c.ne).max(c.sw).max(c.se)) + stroke + 1.5 / ppp;
-    let inner = r.rect.shrink(margin).intersect(clip);
     let px = Rect::from_min_max(
         (inner.min.to_vec2() * ppp).ceil().to_pos2(),
         (inner.max.to_vec2() * ppp).floor().to_pos2(),
     );
-    (px.is_positive() && px.area() >= MIN_FILL_PIXELS).then(|| px / ppp)
+    if !px.is_positive() || px.area() < MIN_FILL_PIXELS {
+        return None;
+    }
+    let rect = px / ppp;
+    let edges = |r: Rect| [r.top(), r.bottom(), r.left(), r.right()];
+    let crisp = match crisp {
+        Some(pixels) => {
+            let own = edges(pixels);
+            let mut at = [false; 4];
+            for ((at, a), b) in at.iter_mut().zip(edges(rect)).zip(own) {
+                *at = (a - b).abs() * ppp < 1e-3;
+            }
+            at
+        }
+        None => [false; 4],
+    };
+    Some(Inside { rect, crisp })
+}
+
+/// Where egui fills `r` exactly, without anti-aliasing, its rectangle in whole pixels:
+/// no stroke, square corners, and the tessellator's rounding of a rectangle to pixels
+/// (its default, for the inside and outside stroke kinds), so that its feathered edge,
+/// half a pixel either side of a pixel boundary, covers the pixels inside in full and
+/// those outside not at all; and wider and taller than two pixels (egui draws a thinner
+/// one as a line).
+fn crisp_pixels(r: &epaint::RectShape, ppp: f32) -> Option<Rect> {
+    let rounded = r.round_to_pixels != Some(false)
+        && matches!(
+            r.stroke_kind,
+            epaint::StrokeKind::Inside | epaint::StrokeKind::Outside
+        );
+    let square = r.corner_radius == egui::CornerRadius::ZERO;
+    let pixels = r.rect.round_to_pixels(ppp);
+    (rounded && square && r.stroke.is_empty() && pixels.size().min_elem() * ppp > 2.0)
+        .then_some(pixels)
 }
 
 #[cfg(test)]
@@ -182,6 +234,36 @@ mod tests {
                 assert!(!s.clip_rect.intersects(cb.rect.shrink(1e-3)));
             }
         }
+    }
+
+    #[test]
+    fn a_crisp_rectangle_is_filled_whole_without_bands_but_where_its_clip_cuts_it() {
+        // No stroke, square corners: egui rounds it to [10, 20] - [410, 221] and paints
+        // exactly those pixels.
+        let r = Rect::from_min_max(egui::pos2(10.3, 20.0), egui::pos2(410.0, 220.6));
+        let crisp = Shape::Rect(epaint::RectShape::filled(r, 0, Color32::from_gray(27)));
+        let fill_of = |out: &[ClippedShape]| match &out[0].shape {
+            Shape::Callback(cb) => cb.rect,
+            other => panic!("{other:?}"),
+        };
+        // Clipped on a pixel boundary: the fill alone.
+        let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.0, 600.0));
+        let out = split_fills(vec![ClippedShape::new(clip, crisp.clone())], 1.0);
+        assert_eq!(out.len(), 1);
+        assert_eq!(
+            fill_of(&out),
+            Rect::from_min_max(egui::pos2(10.0, 20.0), egui::pos2(300.0, 221.0))
+        );
+        // Clipped inside a pixel: egui keeps the band the clip cuts.
+        let clip = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(300.5, 600.0));
+        let out = split_fills(vec![ClippedShape::new(clip, crisp.clone())], 1.0);
+        assert_eq!(out.len(), 2);
+        assert_eq!(fill_of(&out).right(), 300.0);
+        assert_eq!(out[1].shape, crisp);
+        assert_eq!(
+            out[1].clip_rect,
+            Rect::from_min_max(egui::pos2(300.0, 20.0), egui::pos2(300.5, 221.0))
+        );
     }
 
     #[test]
