@@ -955,7 +955,7 @@ impl ReducedModel {
 
     /// The moving mass's terms over a whole track element `k` with the factors λ, 2cλ,
     /// c²λ `factors`, in the effective combination `c` (the running sums' part of
-    /// [`Loading::add_effective`] for that element): S with Φ̄ᵀ S Φ̄ their matrix for each
+    /// [`Effective::prepare`] for that element): S with Φ̄ᵀ S Φ̄ their matrix for each
     /// direction, Φ̄ the element's cubic ([`TrackElement::cubics`]), S = ∫ p (Σ c_d f_d
     /// p^(d))ᵀ dX1 over the powers p of ξ (exact at the Gauss points: degree 6).
     fn element_block(&self, k: usize, factors: [f64; 3], c: [f64; 3]) -> Block {
@@ -972,6 +972,59 @@ impl ReducedModel {
             }
         });
         block
+    }
+
+    /// Adds the whole elements' part of the moving mass's interaction forces −(M_ns ä +
+    /// C_ns u̇ + K_ns u) over a block of steps to their column forces `columns` (columns ×
+    /// steps): `wholes` each step's whole elements and their factors ([`Loading::whole`],
+    /// [`Loading::factors`]), `x` = [Q̈, Q̇, Q] their modal states (modes × steps). Element
+    /// by element, as one product of its [`TrackElement::column_matrices`] with the states
+    /// of each run of steps that covers it whole, so that a table is read once a block.
+    fn add_whole_columns(
+        &self,
+        wholes: &[(Range<usize>, [f64; 3])],
+        x: [&[f64]; 3],
+        columns: &mut [f64],
+    ) {
+        let (r, d) = (self.len(), self.columns());
+        let mut y = Vec::new();
+        for (e, t) in self.track.iter().enumerate() {
+            let mut j = 0;
+            while j < wholes.len() {
+                let factors = wholes[j].1;
+                let run = wholes[j..]
+                    .iter()
+                    .take_while(|(whole, f)| whole.contains(&e) && *f == factors)
+                    .count();
+                if run == 0 {
+                    j += 1;
+                    continue;
+                }
+                let (end, m) = (j + run, t.columns.len());
+                y.clear();
+                y.resize(m * run, 0.0);
+                let mut forces = MatMut::from_column_major_slice_mut(&mut y, m, run);
+                for k in (0..3).filter(|&k| factors[k] != 0.0) {
+                    matmul(
+                        forces.rb_mut(),
+                        Accum::Add,
+                        view(&t.column_matrices[k]).transpose(),
+                        MatRef::from_column_major_slice(&x[k][j * r..end * r], r, run),
+                        factors[k],
+                        Par::Seq,
+                    );
+                }
+                for (column, y) in columns[j * d..end * d]
+                    .chunks_exact_mut(d)
+                    .zip(y.chunks_exact(m))
+                {
+                    for ((c, _), f) in t.columns.iter().zip(y) {
+                        column[*c] -= f;
+                    }
+                }
+                j = end;
+            }
+        }
     }
 
     /// The full displacement vector (equations) of modal coordinates `q` and the load's
@@ -1458,56 +1511,17 @@ impl Loading {
             || (!self.whole.is_empty() && self.factors.iter().any(|f| *f != 0.0))
     }
 
-    /// The whole elements' part of one of the moving mass's matrices over the modes
-    /// (k: 0 mass, 1 Coriolis, 2 centripetal) as f (S_hi − S_lo) of two running sums,
-    /// None where it has none.
-    fn whole_sums<'m>(
+    /// Adds the stations' part of the moving mass's terms ([`Effective::prepare`]):
+    /// their c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given, and
+    /// their (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q at `x` = [q̈, q̇, q] to `out`.
+    fn add_stations(
         &self,
-        model: &'m ReducedModel,
-        k: usize,
-    ) -> Option<(f64, &'m DMatrix<f64>, &'m DMatrix<f64>)> {
-        let (lo, hi) = (self.whole.start, self.whole.end);
-        let sums = &model.sums.matrices[k];
-        (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
-    }
-
-    /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given and
-    /// returns (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q over the modes at `x` =
-    /// [q̈, q̇, q] (the balance's moving-mass terms, paper Appendix eq. A.6, and their part
-    /// of the Newton tangent): the whole elements' running sums are read once, column by
-    /// column, for both.
-    fn add_effective(
-        &self,
-        model: &ReducedModel,
-        mut effective: Option<&mut DMatrix<f64>>,
+        effective: Option<&mut DMatrix<f64>>,
         c: [f64; 3],
         x: [&DVector<f64>; 3],
-    ) -> DVector<f64> {
-        let r = model.len();
-        let mut out = DVector::zeros(r);
-        let terms: Vec<_> = (0..3)
-            .filter_map(|k| self.whole_sums(model, k).map(|(f, hi, lo)| (k, f, hi, lo)))
-            .collect();
-        for &(k, f, hi, lo) in &terms {
-            let x = MatRef::from_column_major_slice(x[k].as_slice(), r, 1);
-            for (sums, sign) in [(hi, 1.0), (lo, -1.0)] {
-                matmul(
-                    view_mut_column(&mut out),
-                    Accum::Add,
-                    view(sums),
-                    x,
-                    sign * f,
-                    Par::Seq,
-                );
-            }
-            if let Some(e) = effective.as_deref_mut() {
-                let fc = c[k] * f;
-                e.as_mut_slice()
-                    .iter_mut()
-                    .zip(hi.as_slice().iter().zip(lo.as_slice()))
-                    .for_each(|(e, (h, l))| *e += fc * (h - l));
-            }
-        }
+        out: &mut DVector<f64>,
+    ) {
+        let r = out.len();
         let interaction = out.as_mut_slice();
         for (_, a, b) in self.stations.iter(r) {
             let value = Stations::value(b, x);
@@ -1518,7 +1532,7 @@ impl Loading {
         }
         let s = self.stations.points.len();
         let Some(effective) = effective.filter(|_| s > 0) else {
-            return out;
+            return;
         };
         let stations = &self.stations;
         let mut b = vec![0.0; r * s];
@@ -1533,7 +1547,6 @@ impl Loading {
             MatRef::from_column_major_slice(&stations.a, r, s),
             MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
-        out
     }
 
     /// Adds the stations' terms of the effective matrix in the combination `c`, p_a (Σ c_d
@@ -1546,22 +1559,15 @@ impl Loading {
         }
     }
 
-    /// Adds the moving mass's interaction forces −(M_ns ä + C_ns u̇ + K_ns u) at the modal
-    /// state to the column forces.
-    fn add_interaction_columns(
+    /// Adds the stations' part of the moving mass's interaction forces
+    /// −(M_ns ä + C_ns u̇ + K_ns u) at the modal state `x` = [q̈, q̇, q] to the column
+    /// forces (the whole elements' part: [`ReducedModel::add_whole_columns`]).
+    fn add_station_columns(
         &self,
         model: &ReducedModel,
         x: [&DVector<f64>; 3],
         columns: &mut [f64],
     ) {
-        for t in &model.track[self.whole.clone()] {
-            for (i, (c, _)) in t.columns.iter().enumerate() {
-                columns[*c] -= (0..3)
-                    .filter(|&k| self.factors[k] != 0.0)
-                    .map(|k| self.factors[k] * t.column_matrices[k].column(i).dot(x[k]))
-                    .sum::<f64>();
-            }
-        }
         for (&(k, n), _, b) in self.stations.iter(model.len()) {
             let value = Stations::value(b, x);
             for (c, row) in &model.track[k].columns {
@@ -1649,6 +1655,13 @@ struct Effective {
     backward: Vec<usize>,
     /// What the update is made from.
     reference: Reference,
+    /// The whole elements' part of the factorised step's mass, Coriolis and centripetal
+    /// matrices over the modes, S_hi − S_lo of the running sums (an entry where the
+    /// reference covers whole elements and that term's factor is not zero; empty before).
+    whole: [DMatrix<f64>; 3],
+    /// The whole elements covered at this step and not at the factorised one (sign 1) or
+    /// the reverse (−1), with their factors: [`Self::whole`]'s update to this step.
+    changed: Vec<(usize, f64, [f64; 3])>,
     /// The update's blocks in the order of U's columns, and this step's S of each.
     keys: Vec<BlockKey>,
     blocks: Vec<Block>,
@@ -1697,6 +1710,8 @@ impl Effective {
             forward: vec![0; r],
             backward: vec![0; r],
             reference: Reference::default(),
+            whole: Default::default(),
+            changed: Vec::new(),
             keys: Vec::new(),
             blocks: Vec::new(),
             u: Mat::zeros(r, p),
@@ -1709,10 +1724,14 @@ impl Effective {
         }
     }
 
-    /// Makes this step's effective matrix, diag(`diagonal`) plus `loading`'s moving-mass
-    /// terms in the combination `c` ([`Loading::add_effective`]), the one [`Self::solve`]
-    /// solves, and returns the moving mass's forces at `x`: as the update of the kept
-    /// factors where it is small enough, else by factorising the matrix.
+    /// Makes this step's effective matrix, diag(`diagonal`) plus c_m Φᵀ M_ns Φ + c_c Φᵀ
+    /// C_ns Φ + c_k Φᵀ K_ns Φ of `loading`'s moving mass (`c` = [c_m, c_c, c_k]), the one
+    /// [`Self::solve`] solves, and returns the moving mass's forces at `x` = [q̈, q̇, q],
+    /// (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q (the balance's moving-mass terms,
+    /// paper Appendix eq. A.6): as the update of the kept factors where it is small
+    /// enough, else by factorising the matrix. The whole elements' part of the forces is
+    /// the factorised step's [`Self::whole`] and the elements covered since
+    /// ([`Self::add_whole_forces`]): the running sums are read at a factorisation only.
     fn prepare(
         &mut self,
         model: &ReducedModel,
@@ -1721,22 +1740,102 @@ impl Effective {
         c: [f64; 3],
         x: [&DVector<f64>; 3],
     ) -> DVector<f64> {
+        let mut forces = DVector::zeros(model.len());
         if self.update(model, loading, c) {
-            return loading.add_effective(model, None, c, x);
+            self.add_whole_forces(model, loading, x, &mut forces);
+            loading.add_stations(None, c, x, &mut forces);
+            return forces;
         }
-        self.matrix.as_mut_slice().fill(0.0);
-        self.matrix.set_diagonal(diagonal);
-        let forces = loading.add_effective(model, Some(&mut self.matrix), c, x);
-        self.factorise();
-        let mut blocks = Vec::new();
-        loading.station_blocks(c, &mut blocks);
+        self.changed.clear();
         self.reference = Reference {
             whole: loading.whole.clone(),
             factors: loading.factors,
             c,
-            blocks,
+            blocks: Vec::new(),
         };
+        self.matrix.as_mut_slice().fill(0.0);
+        self.matrix.set_diagonal(diagonal);
+        let (lo, hi) = (loading.whole.start, loading.whole.end);
+        for k in self.whole_terms() {
+            let sums = &model.sums.matrices[k];
+            let whole = &mut self.whole[k];
+            if whole.shape() != sums[hi].shape() {
+                *whole = DMatrix::zeros(model.len(), model.len());
+            }
+            whole
+                .as_mut_slice()
+                .iter_mut()
+                .zip(sums[hi].as_slice().iter().zip(sums[lo].as_slice()))
+                .for_each(|(w, (h, l))| *w = h - l);
+            let fc = c[k] * loading.factors[k];
+            self.matrix
+                .as_mut_slice()
+                .iter_mut()
+                .zip(whole.as_slice())
+                .for_each(|(e, w)| *e += fc * w);
+        }
+        self.add_whole_forces(model, loading, x, &mut forces);
+        loading.add_stations(Some(&mut self.matrix), c, x, &mut forces);
+        self.factorise();
+        loading.station_blocks(c, &mut self.reference.blocks);
         forces
+    }
+
+    /// The terms of [`Self::whole`] the factorised step has: those with a factor over
+    /// whole elements.
+    fn whole_terms(&self) -> impl Iterator<Item = usize> + use<> {
+        let Reference { whole, factors, .. } = &self.reference;
+        let covers = !whole.is_empty();
+        let factors = *factors;
+        (0..3).filter(move |&k| covers && factors[k] != 0.0)
+    }
+
+    /// Adds the whole elements' part of `loading`'s moving-mass forces at `x` to `out`:
+    /// f_k [`Self::whole`]_k x_k of the factorised step, and ± f_k Φ̄ S_k Φ̄ᵀ x_k
+    /// ([`ReducedModel::element_block`]) of each element [`Self::changed`] since.
+    fn add_whole_forces(
+        &self,
+        model: &ReducedModel,
+        loading: &Loading,
+        x: [&DVector<f64>; 3],
+        out: &mut DVector<f64>,
+    ) {
+        if loading.whole.is_empty() {
+            return;
+        }
+        let r = model.len();
+        for k in self.whole_terms() {
+            matmul(
+                view_mut_column(out),
+                Accum::Add,
+                view(&self.whole[k]),
+                MatRef::from_column_major_slice(x[k].as_slice(), r, 1),
+                self.reference.factors[k],
+                Par::Seq,
+            );
+        }
+        for &(e, sign, factors) in &self.changed {
+            let blocks = [0, 1, 2].map(|k| {
+                let unit = std::array::from_fn(|d| f64::from(u8::from(d == k)));
+                (factors[k] != 0.0).then(|| model.element_block(e, factors, unit))
+            });
+            for i in (0..3).filter(|&i| model.directions[i]) {
+                let cubic = &model.track[e].cubics[i];
+                let mut g = [0.0; 4];
+                for (block, x) in blocks
+                    .iter()
+                    .zip(x)
+                    .filter_map(|(b, x)| Some((b.as_ref()?, x)))
+                {
+                    let y: [f64; 4] =
+                        std::array::from_fn(|b| dot(cubic.column(b).as_slice(), x.as_slice()));
+                    for (g, row) in g.iter_mut().zip(block) {
+                        *g += sign * dot(row, &y);
+                    }
+                }
+                add_cubic(out.as_mut_slice(), cubic, g);
+            }
+        }
     }
 
     /// The update from the factorised step to `loading`'s ([`Self`]): the whole elements
@@ -1765,12 +1864,17 @@ impl Effective {
         for (key, block) in &reference.blocks {
             add_block(&mut terms, *key, block, -1.0);
         }
-        for k in changed {
-            let (sign, factors) = if new.contains(&k) {
-                (1.0, loading.factors)
-            } else {
-                (-1.0, reference.factors)
-            };
+        let changed: Vec<(usize, f64, [f64; 3])> = changed
+            .into_iter()
+            .map(|k| {
+                if new.contains(&k) {
+                    (k, 1.0, loading.factors)
+                } else {
+                    (k, -1.0, reference.factors)
+                }
+            })
+            .collect();
+        for &(k, sign, factors) in &changed {
             let block = model.element_block(k, factors, c);
             for &i in &directions {
                 add_block(&mut terms, (k, i), &block, sign);
@@ -1795,6 +1899,7 @@ impl Effective {
                 self.blocks[j] = block;
             }
         }
+        self.changed = changed;
         true
     }
 
@@ -1959,14 +2064,15 @@ struct Pending {
     /// The load's weight on the static-correction columns, one per step.
     weights: Vec<ColumnForce>,
     /// The moving mass's interaction forces on the columns (columns × steps; empty
-    /// without a moving mass).
+    /// without a moving mass): the stations' part as each step is integrated, the whole
+    /// elements' added in [`ReducedTransient::flush`].
     interactions: Vec<f64>,
+    /// Each step's whole elements and their factors (empty without a moving mass).
+    wholes: Vec<(Range<usize>, [f64; 3])>,
     /// q̈ (modes × steps).
     accelerations: Vec<f64>,
     /// q̇ (modes × steps).
     velocities: Vec<f64>,
-    /// The load's column forces (columns × steps).
-    forces: Vec<f64>,
     /// Time and step number of every column.
     steps: Vec<(f64, usize)>,
 }
@@ -1984,8 +2090,6 @@ pub struct ReducedTransient {
     q: DVector<f64>,
     v: DVector<f64>,
     a: DVector<f64>,
-    /// The load's column forces at the state (q, v, a).
-    columns: Vec<f64>,
     /// The integration's clock (the record's lags by the steps pending).
     time: f64,
     steps: usize,
@@ -2047,7 +2151,6 @@ impl ReducedTransient {
             0.0,
             0.0,
         );
-        let columns = vec![0.0; reduced.columns()];
         let symmetric = settings.load.terms().symmetric();
         Ok(Self {
             bridge,
@@ -2058,7 +2161,6 @@ impl ReducedTransient {
             q: DVector::zeros(r),
             v: DVector::zeros(r),
             a: DVector::zeros(r),
-            columns,
             time: 0.0,
             steps: 0,
             pending: Pending::default(),
@@ -2085,7 +2187,27 @@ impl ReducedTransient {
 
     /// The live displacement vector at the integration's clock (equations).
     pub fn displacement(&self) -> Vec<f64> {
-        self.reduced.displacement(&self.q, &self.columns)
+        self.reduced.displacement(&self.q, &self.column_forces())
+    }
+
+    /// The load's column forces at the state (q, v, a) and the integration's clock: its
+    /// weight and its interaction forces; none before the first step (the run starts at
+    /// rest and unloaded).
+    fn column_forces(&self) -> Vec<f64> {
+        let m = &self.reduced;
+        let mut columns = vec![0.0; m.columns()];
+        if self.steps == 0 {
+            return columns;
+        }
+        let at = m.loading(&self.record.settings.load, self.time, false);
+        if self.growth.moving_mass {
+            let x = [&self.a, &self.v, &self.q];
+            at.add_station_columns(m, x, &mut columns);
+            let x = x.map(|x| x.as_slice());
+            m.add_whole_columns(&[(at.whole.clone(), at.factors)], x, &mut columns);
+        }
+        at.weight.add_to(m, &mut columns);
+        columns
     }
 
     /// Records the pending steps: the responses of the block as P Φ Q + P (K⁻¹ − Φ Ω⁻²
@@ -2098,15 +2220,19 @@ impl ReducedTransient {
             coordinates,
             weights,
             interactions,
+            wholes,
             accelerations,
             velocities,
-            forces,
             steps,
         } = &mut self.pending;
         if steps.is_empty() {
             return Ok(());
         }
         let m = &self.reduced;
+        if !wholes.is_empty() {
+            let x = [&accelerations[..], velocities, coordinates];
+            m.add_whole_columns(wholes, x, interactions);
+        }
         let w = m.weight_columns;
         let [scalars, fields] = &mut self.recovered;
         let all = self.record.settings.record == Recording::All;
@@ -2139,18 +2265,18 @@ impl ReducedTransient {
             },
         );
         if checked.is_err() {
-            let (r, c) = (m.len(), m.columns());
+            let r = m.len();
             let modal = |x: &[f64]| DVector::from_column_slice(&x[recorded * r..][..r]);
             self.q = modal(coordinates);
             self.v = modal(velocities);
             self.a = modal(accelerations);
-            self.columns = forces[recorded * c..][..c].to_vec();
             (self.time, self.steps) = steps[recorded];
         }
-        for buffer in [coordinates, interactions, accelerations, velocities, forces] {
+        for buffer in [coordinates, interactions, accelerations, velocities] {
             buffer.clear();
         }
         weights.clear();
+        wholes.clear();
         steps.clear();
         checked
     }
@@ -2235,22 +2361,21 @@ impl ReducedTransient {
                 cause: "a non-finite modal coordinate (NaN)".into(),
             });
         }
-        // The load's column forces at the new state: its weight and its interaction forces.
+        // The load at the new state: its weight and the stations' interaction forces on
+        // the columns (the whole elements' are added over the block, in `flush`).
         let at_end = m.loading(load, t_next, false);
-        let mut columns = vec![0.0; m.columns()];
         let pending = &mut self.pending;
         if self.growth.moving_mass {
-            at_end.add_interaction_columns(&m, [&a1, &v1, &q1], &mut columns);
-            pending.interactions.extend(columns.iter());
+            let at = pending.interactions.len();
+            pending.interactions.resize(at + m.columns(), 0.0);
+            at_end.add_station_columns(&m, [&a1, &v1, &q1], &mut pending.interactions[at..]);
+            pending.wholes.push((at_end.whole.clone(), at_end.factors));
         }
-        at_end.weight.add_to(&m, &mut columns);
         pending.steps.push((t_next, step_next));
         pending.coordinates.extend(q1.iter());
         pending.velocities.extend(v1.iter());
         pending.accelerations.extend(a1.iter());
-        pending.forces.extend(columns.iter());
         pending.weights.push(at_end.weight);
-        self.columns = columns;
         self.q = q1;
         self.v = v1;
         self.a = a1;
