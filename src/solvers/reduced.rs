@@ -736,10 +736,9 @@ impl ReducedModel {
         (k, ((x1 - t.x0) / t.length).clamp(0.0, 1.0))
     }
 
-    /// What `load` does at time t, in the reduced model's terms; its modal force and its
-    /// stations' test rows only where `modal` (the balance of a step needs them, the
-    /// column forces of the static correction do not), its weight's column forces only
-    /// where not.
+    /// What `load` does at time t, in the reduced model's terms; its modal force only
+    /// where `modal` (the balance of a step needs it, the column forces of the static
+    /// correction do not), its weight's column forces only where not.
     fn loading(&self, load: &MovingLoad, t: f64, modal: bool) -> Loading {
         let r = self.len();
         let mut out = Loading {
@@ -936,18 +935,7 @@ impl ReducedModel {
             combine(&[(1, w.coriolis), (0, w.flux)]),
             combine(&[(2, w.centripetal), (1, w.convective)]),
         ];
-        let r = self.len();
         for i in (0..3).filter(|&i| self.directions[i]) {
-            let cubic = &t.cubics[i];
-            let at = out.stations.a.len();
-            out.stations.a.resize(at + r, 0.0);
-            if out.modal {
-                add_cubic(&mut out.stations.a[at..], cubic, coefficients[0]);
-            }
-            for (b, c) in out.stations.b.iter_mut().zip(&coefficients[1..]) {
-                b.resize(at + r, 0.0);
-                add_cubic(&mut b[at..], cubic, *c);
-            }
             out.stations.points.push((k, n[i]));
             out.stations.cubics.push(((k, i), coefficients));
         }
@@ -1345,18 +1333,14 @@ struct Weights {
 
 /// The rank-one terms of the moving mass's matrices over the modes, aᵀ b_M, aᵀ b_C,
 /// aᵀ b_K with a = n_i P_e, the track row of one direction at one point: one per point and
-/// direction, each a run of modes-long slices.
+/// direction, each a = Φ̄ p_a, b = Φ̄ p_b over its track element's cubic Φ̄
+/// ([`TrackElement::cubics`]), formed as modes-long rows only for a factorisation.
 #[derive(Debug, Clone, Default)]
 struct Stations {
     /// The track element and the track row n_i (its test function) of each.
     points: Vec<(usize, Row12)>,
-    /// The a rows, one after the other (modes × stations, column-major; zero where the
-    /// loading is not [`Loading::modal`]).
-    a: Vec<f64>,
-    /// The rows that multiply q̈, q̇ and q, laid out as `a`.
-    b: [Vec<f64>; 3],
     /// Each one's track element and direction, and the coefficients of its a, b_M, b_C,
-    /// b_K rows in that element's cubic ([`TrackElement::cubics`]): a = Φ̄ p_a, b = Φ̄ p_b.
+    /// b_K rows in that element's cubic: p_a, p_b.
     cubics: Vec<(BlockKey, [[f64; 4]; 4])>,
 }
 
@@ -1365,21 +1349,27 @@ struct Stations {
 type Block = [[f64; 4]; 4];
 
 impl Stations {
-    /// A station's b_M q̈ + b_C q̇ + b_K q at the state `x` = [q̈, q̇, q].
-    fn value(b: [&[f64]; 3], x: [&DVector<f64>; 3]) -> f64 {
-        b.iter().zip(x).map(|(b, x)| dot(b, x.as_slice())).sum()
-    }
-
-    /// Each station's a, b_M, b_C, b_K rows.
-    fn iter(&self, r: usize) -> impl Iterator<Item = (&(usize, Row12), &[f64], [&[f64]; 3])> {
-        self.points.iter().enumerate().map(move |(i, p)| {
-            let range = i * r..(i + 1) * r;
-            (
-                p,
-                &self.a[range.clone()],
-                [0, 1, 2].map(|k| &self.b[k][range.clone()]),
-            )
-        })
+    /// Each station's b_M q̈ + b_C q̇ + b_K q at the state `x` = [q̈, q̇, q], as p_bᵀ Φ̄ᵀ x
+    /// with Φ̄ᵀ x formed once for each cubic.
+    fn values(&self, model: &ReducedModel, x: [&DVector<f64>; 3]) -> Vec<f64> {
+        let mut projected: Vec<(BlockKey, [[f64; 4]; 3])> = Vec::new();
+        self.cubics
+            .iter()
+            .map(|((e, i), [_, b @ ..])| {
+                let y = match projected.iter().find(|(key, _)| *key == (*e, *i)) {
+                    Some((_, y)) => *y,
+                    None => {
+                        let cubic = &model.track[*e].cubics[*i];
+                        let y = x.map(|x| {
+                            std::array::from_fn(|n| dot(cubic.column(n).as_slice(), x.as_slice()))
+                        });
+                        projected.push(((*e, *i), y));
+                        y
+                    }
+                };
+                b.iter().zip(&y).map(|(b, y)| dot(b, y)).sum()
+            })
+            .collect()
     }
 }
 
@@ -1489,8 +1479,8 @@ fn apply_forces(
 /// The load at one instant on the reduced model.
 #[derive(Debug, Clone)]
 struct Loading {
-    /// Whether [`Self::force`] and the stations' a rows are formed (zero where not), or
-    /// [`Self::weight`] (none where not).
+    /// Whether [`Self::force`] is formed (zero where not), or [`Self::weight`] (none
+    /// where not).
     modal: bool,
     /// Φᵀ F of its weight.
     force: DVector<f64>,
@@ -1512,39 +1502,54 @@ impl Loading {
     }
 
     /// Adds the stations' part of the moving mass's terms ([`Effective::prepare`]):
-    /// their c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given, and
-    /// their (Φᵀ M_ns Φ) q̈ + (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q at `x` = [q̈, q̇, q] to `out`.
+    /// their c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given, as
+    /// the product of their a rows with their b rows combined, and their (Φᵀ M_ns Φ) q̈ +
+    /// (Φᵀ C_ns Φ) q̇ + (Φᵀ K_ns Φ) q at `x` = [q̈, q̇, q] to `out`, Σ a (b · x) gathered
+    /// in each element's cubic: Φ̄ Σ p_a (b · x).
     fn add_stations(
         &self,
+        model: &ReducedModel,
         effective: Option<&mut DMatrix<f64>>,
         c: [f64; 3],
         x: [&DVector<f64>; 3],
         out: &mut DVector<f64>,
     ) {
-        let r = out.len();
-        let interaction = out.as_mut_slice();
-        for (_, a, b) in self.stations.iter(r) {
-            let value = Stations::value(b, x);
-            interaction
-                .iter_mut()
-                .zip(a)
-                .for_each(|(o, a)| *o += value * a);
+        let stations = &self.stations;
+        let mut gathered: Vec<(BlockKey, [f64; 4])> = Vec::new();
+        for ((key, [a, ..]), value) in stations.cubics.iter().zip(stations.values(model, x)) {
+            let at = match gathered.iter().position(|(k, _)| k == key) {
+                Some(at) => at,
+                None => {
+                    gathered.push((*key, [0.0; 4]));
+                    gathered.len() - 1
+                }
+            };
+            for (g, a) in gathered[at].1.iter_mut().zip(a) {
+                *g += value * a;
+            }
         }
-        let s = self.stations.points.len();
+        for ((e, i), g) in gathered {
+            add_cubic(out.as_mut_slice(), &model.track[e].cubics[i], g);
+        }
+        let (r, s) = (model.len(), stations.cubics.len());
         let Some(effective) = effective.filter(|_| s > 0) else {
             return;
         };
-        let stations = &self.stations;
-        let mut b = vec![0.0; r * s];
-        for (k, c) in c.iter().enumerate() {
-            b.iter_mut()
-                .zip(&stations.b[k])
-                .for_each(|(x, y)| *x += c * y);
+        let (mut a, mut b) = (vec![0.0; r * s], vec![0.0; r * s]);
+        for (((e, i), [pa, pm, pc, pk]), (a, b)) in stations
+            .cubics
+            .iter()
+            .zip(a.chunks_exact_mut(r).zip(b.chunks_exact_mut(r)))
+        {
+            let cubic = &model.track[*e].cubics[*i];
+            add_cubic(a, cubic, *pa);
+            let pb = std::array::from_fn(|n| c[0] * pm[n] + c[1] * pc[n] + c[2] * pk[n]);
+            add_cubic(b, cubic, pb);
         }
         mul(
             view_mut(effective),
             Accum::Add,
-            MatRef::from_column_major_slice(&stations.a, r, s),
+            MatRef::from_column_major_slice(&a, r, s),
             MatRef::from_column_major_slice(&b, r, s).transpose(),
         );
     }
@@ -1568,8 +1573,12 @@ impl Loading {
         x: [&DVector<f64>; 3],
         columns: &mut [f64],
     ) {
-        for (&(k, n), _, b) in self.stations.iter(model.len()) {
-            let value = Stations::value(b, x);
+        for (&(k, n), value) in self
+            .stations
+            .points
+            .iter()
+            .zip(self.stations.values(model, x))
+        {
             for (c, row) in &model.track[k].columns {
                 columns[*c] -= value * row.dot(&n);
             }
@@ -1743,7 +1752,7 @@ impl Effective {
         let mut forces = DVector::zeros(model.len());
         if self.update(model, loading, c) {
             self.add_whole_forces(model, loading, x, &mut forces);
-            loading.add_stations(None, c, x, &mut forces);
+            loading.add_stations(model, None, c, x, &mut forces);
             return forces;
         }
         self.changed.clear();
@@ -1775,7 +1784,7 @@ impl Effective {
                 .for_each(|(e, w)| *e += fc * w);
         }
         self.add_whole_forces(model, loading, x, &mut forces);
-        loading.add_stations(Some(&mut self.matrix), c, x, &mut forces);
+        loading.add_stations(model, Some(&mut self.matrix), c, x, &mut forces);
         self.factorise();
         loading.station_blocks(c, &mut self.reference.blocks);
         forces
