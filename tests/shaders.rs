@@ -28,8 +28,13 @@ fn every_shader_validates_with_naga() {
 
 #[test]
 fn the_pipeline_embeds_the_shader_files() {
+    use tiedarch::render::flat::FLAT_WGSL;
     use tiedarch::render::pipeline::{BLIT_WGSL, MEMBERS_WGSL};
-    for (name, embedded) in [("members.wgsl", MEMBERS_WGSL), ("blit.wgsl", BLIT_WGSL)] {
+    for (name, embedded) in [
+        ("members.wgsl", MEMBERS_WGSL),
+        ("blit.wgsl", BLIT_WGSL),
+        ("flat.wgsl", FLAT_WGSL),
+    ] {
         let on_disk = std::fs::read_to_string(
             Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("shaders")

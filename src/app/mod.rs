@@ -766,6 +766,9 @@ pub fn run_native(options: AppOptions) -> Result<(), String> {
         // such as lavapipe, its threads rasterise while the UI thread works).
         wgpu_options: eframe::egui_wgpu::WgpuConfiguration::default()
             .with_surface_config(eframe::egui_wgpu::SurfaceConfig::HIGH_THROUGHPUT),
+        // Undithered, as the kittest snapshots are: egui's flat colours do not dither
+        // anyway, and our own fills and flat shapes (`fills`) then give egui's pixels.
+        dithering: false,
         ..Default::default()
     };
     eframe::run_native(

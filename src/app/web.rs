@@ -92,7 +92,11 @@ pub fn start() {
             set_loading(&format!("No <canvas id=\"{CANVAS_ID}\"> on the page."));
             return;
         };
-        let mut options = eframe::WebOptions::default();
+        // Undithered, as the window (`app::run_native`).
+        let mut options = eframe::WebOptions {
+            dithering: false,
+            ..Default::default()
+        };
         if query_has("gl")
             && let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) =
                 &mut options.wgpu_options.wgpu_setup

@@ -4,6 +4,7 @@
 
 pub mod camera;
 pub mod fill;
+pub mod flat;
 pub mod geometry;
 pub mod mesh;
 pub mod offscreen;

@@ -161,12 +161,64 @@ fn members_pipeline(
     })
 }
 
+/// The pipeline layout of a shader whose one binding is the uniform buffer `uniforms`
+/// (group 0, binding 0, seen by `visibility`), and the bind group that binds it.
+pub(super) fn uniform_layout(
+    device: &wgpu::Device,
+    label: &str,
+    uniforms: &wgpu::Buffer,
+    visibility: wgpu::ShaderStages,
+) -> (wgpu::PipelineLayout, wgpu::BindGroup) {
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(&format!("{label} bind group layout")),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(&format!("{label} bind group")),
+        layout: &layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniforms.as_entire_binding(),
+        }],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(&format!("{label} pipeline layout")),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    (pipeline_layout, bind_group)
+}
+
 /// A pipeline of one triangle covering the viewport (`blit.wgsl`'s `vs_main`), fragment
 /// entry point `fragment`, writing `format` with `blend`, no depth, one sample.
 pub(super) fn viewport_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
+    fragment: &str,
+    format: wgpu::TextureFormat,
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
+    plain_pipeline(device, layout, shader, &[], fragment, format, blend)
+}
+
+/// A pipeline of `shader`'s `vs_main` reading vertex `buffers`, drawing triangle lists
+/// without culling, fragment entry point `fragment`, writing `format` with `blend`, no
+/// depth, one sample.
+pub(super) fn plain_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
     fragment: &str,
     format: wgpu::TextureFormat,
     blend: Option<wgpu::BlendState>,
@@ -178,7 +230,7 @@ pub(super) fn viewport_pipeline(
             module: shader,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[],
+            buffers,
         },
         fragment: Some(wgpu::FragmentState {
             module: shader,
@@ -215,32 +267,12 @@ impl MembersPipeline {
             }),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("members bind group layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("members bind group"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("members pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let (pipeline_layout, bind_group) = uniform_layout(
+            device,
+            "members",
+            &uniforms,
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+        );
         let ghost = members_pipeline(device, &pipeline_layout, &shader, format, samples, false);
         let solid = members_pipeline(device, &pipeline_layout, &shader, format, samples, true);
         let (blit, blit_layout) = Self::blit_pipeline(device, format);
