@@ -86,6 +86,13 @@ pub const MASS_CROSSING_MULTIPLE: f64 = 10.0;
 /// relative to their products' size.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
 
+/// nalgebra (0.35) multiplies dynamic matrices whose factors have more rows and columns
+/// than this with matrixmultiply's kernel, each entry of the product the same whatever the
+/// factors' sizes, and smaller ones column by column, with another round-off: a model on
+/// this many modes or fewer builds its running sums ([`RunningSums::build`]) bit for bit
+/// other than a higher cut-off's leading blocks, and does not share them.
+const SMALL_PRODUCT: usize = 5;
+
 /// The largest cut-off accepted, Hz.
 pub const MAX_CUTOFF_HZ: f64 = 1e6;
 
@@ -178,8 +185,43 @@ struct RunningSums {
     /// ∫ n_3 dX1 on the static-correction columns (columns).
     weight_columns: Vec<DVector<f64>>,
     /// Φᵀ (∫ Σ n_iᵀ n_i) Φ, Φᵀ (∫ Σ n_iᵀ n_i′) Φ, Φᵀ (∫ Σ n_iᵀ n_i″) Φ: the unit strip's
-    /// mass, Coriolis and centripetal matrices over the modes.
-    matrices: [Vec<DMatrix<f64>>; 3],
+    /// mass, Coriolis and centripetal matrices, over the modes of the model they were
+    /// built for. A lower cut-off's model whose modes are the first [`Self::modes`] of
+    /// those shares them ([`ReducedModel::restricted`]): an entry is a sum of products of
+    /// its two modes' shapes alone, so its leading blocks are the sums it would build.
+    matrices: Arc<[Vec<DMatrix<f64>>; 3]>,
+    /// This model's modes: the leading modes × modes block of each of [`Self::matrices`].
+    modes: usize,
+}
+
+impl RunningSums {
+    /// Matrix `k` (0 mass, 1 Coriolis, 2 centripetal) summed over the first `i` whole
+    /// elements, on this model's modes.
+    fn matrix(&self, k: usize, i: usize) -> MatRef<'_, f64> {
+        view(&self.matrices[k][i]).submatrix(0, 0, self.modes, self.modes)
+    }
+
+    /// The three matrices' running sums over the modes of the track elements' local
+    /// shapes `locals` (12 × modes each), with their whole-element unit integrals `units`:
+    /// the sum over the first k + 1 elements is the first k's plus Pᵀ U P, accumulated in
+    /// place (the product's entries are those of a product formed apart, and so is their
+    /// sum). The three are independent: built side by side.
+    fn build(units: &[[beam::Mat12; 3]], locals: &[DMatrix<f64>]) -> [Vec<DMatrix<f64>>; 3] {
+        let r = locals.first().map_or(0, |p| p.ncols());
+        let chain = |k: usize| {
+            let mut sums = Vec::with_capacity(locals.len() + 1);
+            sums.push(DMatrix::zeros(r, r));
+            for (unit, local) in units.iter().zip(locals) {
+                let mut next = sums.last().cloned().unwrap_or_default();
+                next.gemm(1.0, &local.transpose(), &(unit[k] * local), 1.0);
+                sums.push(next);
+            }
+            sums
+        };
+        let (mass, (coriolis, centripetal)) =
+            rayon::join(|| chain(0), || rayon::join(|| chain(1), || chain(2)));
+        [mass, coriolis, centripetal]
+    }
 }
 
 /// The reduced model of a prestressed bridge (module docs).
@@ -192,6 +234,8 @@ pub struct ReducedModel {
     /// left out, ascending, and their shapes: a lower cut-off's model is made of these
     /// ([`Self::restricted`]).
     found: (Vec<f64>, DMatrix<f64>),
+    /// Which of those are kept (ascending).
+    kept: Vec<usize>,
     /// ω² of every mode kept, ascending, (rad/s)².
     pub omega2: Vec<f64>,
     /// Their mass-normalised shapes, one column per mode (equations × modes).
@@ -207,8 +251,9 @@ pub struct ReducedModel {
     columns: Vec<usize>,
     /// How many columns the weight reaches.
     weight_columns: usize,
-    /// K_T0⁻¹ on those columns (equations × columns), for the full displacement vector.
-    flexibility: DMatrix<f64>,
+    /// K_T0⁻¹ on those columns (equations × columns), for the full displacement vector:
+    /// the modes play no part, so a lower cut-off's model on the same columns shares it.
+    flexibility: Arc<DMatrix<f64>>,
     /// Ω⁻² Φᵀ on the columns (modes × columns).
     modal_flexibility: DMatrix<f64>,
     /// The responses every run records: the scalar probes' displacement functionals,
@@ -349,6 +394,14 @@ impl Responses {
 
 fn mul(out: MatMut<'_, f64>, accum: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64>) {
     matmul(out, accum, a, b, 1.0, Par::Seq);
+}
+
+/// Column `j` of a column-major view.
+fn column(m: MatRef<'_, f64>, j: usize) -> &[f64] {
+    m.col(j)
+        .try_as_col_major()
+        .unwrap_or_else(|| unreachable!("a column-major view"))
+        .as_slice()
 }
 
 /// A column as a faer view.
@@ -532,7 +585,7 @@ impl ReducedModel {
         }
         let omega2: Vec<f64> = below.iter().map(|&i| pairs.values[i].max(0.0)).collect();
         let shapes = DMatrix::from_fn(n, below.len(), |i, j| pairs.vectors[below[j]][i]);
-        Self::with_modes(bridge, cutoff_hz, omega2, shapes)
+        Self::with_modes(bridge, cutoff_hz, (omega2, shapes), None)
     }
 
     /// The reduced model of the same bridge at a lower cut-off without a Lanczos run of
@@ -556,17 +609,34 @@ impl ReducedModel {
         Self::with_modes(
             bridge,
             cutoff_hz,
-            found[..below].to_vec(),
-            shapes.columns(0, below).into_owned(),
+            (
+                found[..below].to_vec(),
+                shapes.columns(0, below).into_owned(),
+            ),
+            Some(self),
         )
     }
 
-    /// The reduced model on given modes (ascending ω², M-orthonormal shapes).
+    /// Whether the modes it keeps of the first `found` it found are `kept`, moving the
+    /// track line in `directions`, and enough of them that its running sums' leading blocks
+    /// are theirs ([`SMALL_PRODUCT`]).
+    fn keeps(&self, found: usize, kept: &[usize], directions: [bool; 3]) -> bool {
+        kept.len() > SMALL_PRODUCT
+            && self.directions == directions
+            && self.kept.iter().take_while(|&&j| j < found).eq(kept)
+    }
+
+    /// The reduced model on the modes `found` (ascending ω², M-orthonormal shapes). With
+    /// `higher`, a model of the same bridge whose found modes begin with these: its
+    /// K_T0⁻¹ E is this one's where their columns are the same, and is shared; so are its
+    /// running sums, whose leading blocks are this one's, where it keeps the same of these
+    /// modes and moves the track line in the same directions (it need not: a mode's
+    /// participation is weighed against the largest vertical one among those found).
     fn with_modes(
         bridge: &PrestressedBridge,
         cutoff_hz: f64,
-        omega2: Vec<f64>,
-        shapes: DMatrix<f64>,
+        (omega2, shapes): (Vec<f64>, DMatrix<f64>),
+        higher: Option<&Self>,
     ) -> Result<Self, Error> {
         let model = &bridge.model;
         let e = bridge.scenario.load.eccentricity;
@@ -576,8 +646,7 @@ impl ReducedModel {
             .iter()
             .map(|&el| girder_local_shapes(model, el, &shapes))
             .collect();
-        let r = omega2.len();
-        let (kept, directions) = track_modes(model, &girder, &locals, e, r);
+        let (kept, directions) = track_modes(model, &girder, &locals, e, omega2.len());
         if kept.is_empty() {
             return Err(InputError::invalid(
                 "run.modal_cutoff_hz",
@@ -595,6 +664,8 @@ impl ReducedModel {
             .collect();
         let r = kept.len();
         let (columns, weighed) = track_columns(model, &girder, e, directions);
+        let same_columns = higher.filter(|h| h.columns == columns);
+        let same_modes = same_columns.filter(|h| h.keeps(found.0.len(), &kept, directions));
         let column_of = |eq: usize| {
             columns
                 .iter()
@@ -604,15 +675,23 @@ impl ReducedModel {
         let reach = track_reach(e, directions);
         let d = columns.len();
         // Whole-element unit integrals, the tables and the running sums.
+        let (units, weight_rows): (Vec<_>, Vec<_>) = girder
+            .iter()
+            .map(|&el| unit_integrals(model.beams[el].length, e, directions))
+            .unzip();
         let mut sums = RunningSums {
             weight: vec![DVector::zeros(r)],
             weight_columns: vec![DVector::zeros(d)],
-            matrices: [0, 1, 2].map(|_| vec![DMatrix::zeros(r, r)]),
+            matrices: match same_modes {
+                Some(h) => Arc::clone(&h.sums.matrices),
+                None => Arc::new(RunningSums::build(&units, &locals)),
+            },
+            modes: r,
         };
         let mut track = Vec::with_capacity(girder.len());
-        for (&el, local) in girder.iter().zip(locals) {
+        for (((&el, local), unit), weight) in girder.iter().zip(locals).zip(units).zip(weight_rows)
+        {
             let length = model.beams[el].length;
-            let (unit, weight) = unit_integrals(length, e, directions);
             let columns_here: Vec<(usize, Row12)> = scatter_rows(model, el, reach)
                 .into_iter()
                 .map(|(eq, row)| (column_of(eq), row))
@@ -625,28 +704,19 @@ impl ReducedModel {
             let weight_modal = sums.weight.last().cloned().unwrap_or_default()
                 + local.transpose() * DVector::from_column_slice(weight.as_slice());
             sums.weight.push(weight_modal);
-            let column_matrices = unit.map(|u| {
-                let up = u * &local;
-                DMatrix::from_fn(r, columns_here.len(), |j, a| {
-                    columns_here[a].1.dot(&up.column(j).into_owned())
-                })
-            });
-            for (k, u) in unit.iter().enumerate() {
-                let next = sums.matrices[k].last().cloned().unwrap_or_default()
-                    + local.transpose() * (u * &local);
-                sums.matrices[k].push(next);
-            }
-            let cubics = track_cubics(&local, length, e, directions);
             track.push(TrackElement {
                 x0: x0(el),
                 length,
-                cubics,
+                cubics: track_cubics(&local, length, e, directions),
+                column_matrices: column_matrices(&local, &unit, &columns_here),
                 columns: columns_here,
-                column_matrices,
             });
         }
         // K_T0⁻¹ E and the response matrices.
-        let flexibility = static_flexibility(bridge, &columns);
+        let flexibility = match same_columns {
+            Some(h) => Arc::clone(&h.flexibility),
+            None => Arc::new(static_flexibility(bridge, &columns)),
+        };
         let modal_flexibility = DMatrix::from_fn(r, d, |j, c| shapes[(columns[c], j)] / omega2[j]);
         let weights = DMatrix::from_fn(d, sums.weight_columns.len(), |c, k| {
             sums.weight_columns[k][c]
@@ -662,12 +732,13 @@ impl ReducedModel {
         });
         let [scalars, fields] = probe_responses(
             bridge,
-            [&shapes, &flexibility, &modal_flexibility, &weights],
+            [&shapes, &*flexibility, &modal_flexibility, &weights],
             mirror.as_ref(),
         );
         Ok(Self {
             cutoff_hz,
             found,
+            kept,
             omega2,
             shapes,
             eccentricity: e,
@@ -692,13 +763,13 @@ impl ReducedModel {
     /// largest eigenvalue of −Ω⁻¹ sym(Φᵀ K_c Φ) Ω⁻¹. For a simply supported beam the limit
     /// is the speed c_E = √(P_E/λ) at which λc² reaches Euler's load P_E = π²EI/L².
     pub fn stability_limit(&self, lambda: f64) -> Option<f64> {
-        let sums = &self.sums.matrices[2];
-        let (first, last) = (sums.first()?, sums.last()?);
-        let k = last - first;
+        let elements = self.sums.matrices[2].len().checked_sub(1)?;
+        let (first, last) = (self.sums.matrix(2, 0), self.sums.matrix(2, elements));
+        let k = |i: usize, j: usize| last[(i, j)] - first[(i, j)];
         let r = self.len();
         let scale: Vec<f64> = self.omega2.iter().map(|w2| 1.0 / w2.sqrt()).collect();
         let a = Mat::from_fn(r, r, |i, j| {
-            -0.5 * (k[(i, j)] + k[(j, i)]) * scale[i] * scale[j]
+            -0.5 * (k(i, j) + k(j, i)) * scale[i] * scale[j]
         });
         let nu = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;
         let largest = nu.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -979,7 +1050,7 @@ impl ReducedModel {
     pub fn displacement(&self, q: &DVector<f64>, columns: &[f64]) -> Vec<f64> {
         let f = DVector::from_column_slice(columns);
         let corrected = q - &self.modal_flexibility * &f;
-        let u = &self.shapes * corrected + &self.flexibility * f;
+        let u = &self.shapes * corrected + &*self.flexibility * f;
         u.as_slice().to_vec()
     }
 
@@ -1224,6 +1295,22 @@ fn unit_integrals(length: f64, e: f64, directions: [bool; 3]) -> ([beam::Mat12; 
     (unit, weight)
 }
 
+/// A track element's column matrices ([`TrackElement::column_matrices`]) from its local
+/// shapes `local` (12 × modes), its whole-element unit integrals `unit` and its share of
+/// the columns `columns`.
+fn column_matrices(
+    local: &DMatrix<f64>,
+    unit: &[beam::Mat12; 3],
+    columns: &[(usize, Row12)],
+) -> [DMatrix<f64>; 3] {
+    unit.map(|u| {
+        let up = u * local;
+        DMatrix::from_fn(local.ncols(), columns.len(), |j, a| {
+            columns[a].1.dot(&up.column(j))
+        })
+    })
+}
+
 /// A track element's modal track-line shapes Φ̄_i(ξ) per direction as cubics in ξ: their
 /// four coefficients per mode (empty where the modes do not move the track that way).
 fn track_cubics(
@@ -1465,10 +1552,11 @@ impl Loading {
         &self,
         model: &'m ReducedModel,
         k: usize,
-    ) -> Option<(f64, &'m DMatrix<f64>, &'m DMatrix<f64>)> {
+    ) -> Option<(f64, MatRef<'m, f64>, MatRef<'m, f64>)> {
         let (lo, hi) = (self.whole.start, self.whole.end);
-        let sums = &model.sums.matrices[k];
-        (self.factors[k] != 0.0 && hi > lo).then(|| (self.factors[k], &sums[hi], &sums[lo]))
+        let sums = &model.sums;
+        (self.factors[k] != 0.0 && hi > lo)
+            .then(|| (self.factors[k], sums.matrix(k, hi), sums.matrix(k, lo)))
     }
 
     /// Adds c_m Φᵀ M_ns Φ + c_c Φᵀ C_ns Φ + c_k Φᵀ K_ns Φ to `effective` where given and
@@ -1494,7 +1582,7 @@ impl Loading {
                 matmul(
                     view_mut_column(&mut out),
                     Accum::Add,
-                    view(sums),
+                    sums,
                     x,
                     sign * f,
                     Par::Seq,
@@ -1502,10 +1590,11 @@ impl Loading {
             }
             if let Some(e) = effective.as_deref_mut() {
                 let fc = c[k] * f;
-                e.as_mut_slice()
-                    .iter_mut()
-                    .zip(hi.as_slice().iter().zip(lo.as_slice()))
-                    .for_each(|(e, (h, l))| *e += fc * (h - l));
+                for (j, mut e) in e.column_iter_mut().enumerate() {
+                    e.iter_mut()
+                        .zip(column(hi, j).iter().zip(column(lo, j)))
+                        .for_each(|(e, (h, l))| *e += fc * (h - l));
+                }
             }
         }
         let interaction = out.as_mut_slice();
@@ -2303,7 +2392,101 @@ impl Stepper for ReducedTransient {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::loads::moving_strip::MassModel;
+    use crate::scenario::Scenario;
+    use crate::solvers::transient::Method;
     use faer::prelude::Solve;
+
+    /// Every value of a table, as bits.
+    fn bits<'a>(values: impl IntoIterator<Item = &'a f64>) -> Vec<u64> {
+        values.into_iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// The modal coordinates and the displacement after every step of an NSA passage at
+    /// α = 0.5 on `model` of `bridge`, with the time step of its modes' periods, as bits.
+    fn passage(bridge: &Arc<PrestressedBridge>, model: ReducedModel) -> Vec<Vec<u64>> {
+        let period = |w2: f64| 2.0 * std::f64::consts::PI / w2.sqrt();
+        let rule = StepRule {
+            sixth_period: period(model.found.0[5.min(model.found.0.len() - 1)]),
+            fundamental_period: period(model.omega2[0]),
+        };
+        let speed = 0.5 * 2.0 * bridge.model.span / rule.fundamental_period;
+        let mut settings =
+            TransientSettings::strip(bridge, MassModel::Nsa.terms(), speed, 0.5, true);
+        settings.method = Method::Modal;
+        let mut run = ReducedTransient::new(Arc::clone(bridge), settings, rule, Arc::new(model))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut states = Vec::new();
+        while !run.is_finished() {
+            run.step().unwrap_or_else(|e| panic!("{e}"));
+            states.push(bits(run.coordinates().iter().chain(&run.displacement())));
+        }
+        states
+    }
+
+    #[test]
+    fn a_restricted_model_shares_its_higher_ones_tables_and_is_the_model_built_on_its_modes() {
+        // Restricted from a higher cut-off on the same columns that keeps the same of the
+        // modes below this one, a model reads the K_T0⁻¹ E and the running sums of the
+        // higher one: they must be bit for bit what a build from scratch on the same modes
+        // holds, and step the same. A model on a few modes builds its own sums
+        // (SMALL_PRODUCT).
+        let scenario = Scenario::load("beam", &[]).unwrap_or_else(|e| panic!("{e}"));
+        let bridge = &Arc::new(PrestressedBridge::new(&scenario).unwrap_or_else(|e| panic!("{e}")));
+        let higher = ReducedModel::new(bridge, 800.0).unwrap_or_else(|e| panic!("{e}"));
+        for cutoff in [40.0, 400.0] {
+            let restricted = higher
+                .restricted(bridge, cutoff)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let below = restricted.modes_below_cutoff();
+            assert!(0 < below && below < higher.modes_below_cutoff());
+            let modes = (
+                higher.found.0[..below].to_vec(),
+                higher.found.1.columns(0, below).into_owned(),
+            );
+            let fresh = ReducedModel::with_modes(bridge, cutoff, modes, None)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let shares = restricted.len() > SMALL_PRODUCT;
+            assert_eq!(shares, cutoff > 100.0, "{} modes", restricted.len());
+            assert_eq!(
+                Arc::ptr_eq(&restricted.sums.matrices, &higher.sums.matrices),
+                shares
+            );
+            assert!(Arc::ptr_eq(&restricted.flexibility, &higher.flexibility));
+            assert_same(bridge, restricted, fresh);
+        }
+    }
+
+    /// Asserts that two models hold the same tables, bit for bit, and step the same.
+    fn assert_same(bridge: &Arc<PrestressedBridge>, restricted: ReducedModel, fresh: ReducedModel) {
+        assert_eq!(restricted.len(), fresh.len());
+        for k in 0..3 {
+            for i in 0..fresh.sums.matrices[k].len() {
+                let [a, b] = [&restricted, &fresh].map(|m| {
+                    let s = m.sums.matrix(k, i);
+                    (0..s.ncols())
+                        .flat_map(|j| bits(column(s, j)))
+                        .collect::<Vec<u64>>()
+                });
+                assert!(a == b, "matrix {k} after {i} elements");
+            }
+        }
+        assert_eq!(bits(&*restricted.flexibility), bits(&*fresh.flexibility));
+        let tables = |m: &ReducedModel| {
+            format!(
+                "{:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+                m.omega2,
+                m.shapes,
+                m.track,
+                m.sums.weight,
+                m.sums.weight_columns,
+                m.scalars,
+                m.fields
+            )
+        };
+        assert!(tables(&restricted) == tables(&fresh));
+        assert!(passage(bridge, restricted) == passage(bridge, fresh));
+    }
 
     /// A diagonally dominant non-symmetric matrix, its off-diagonal part scaled by `s`.
     fn matrix(r: usize, s: f64) -> DMatrix<f64> {
