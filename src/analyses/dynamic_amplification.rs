@@ -105,21 +105,23 @@ fn ratios(d: &[f64], r: &[f64]) -> Vec<Option<f64>> {
     d.iter().zip(r).map(|(d, r)| ratio(*d, *r)).collect()
 }
 
-/// max over `samples` of |X_i − offset_i| for each of the `count` stations of field `f`.
+/// max over `samples` of |X_i − offset_i| for each of the `count` stations of field `f`:
+/// one pass over the samples, each station's maximum taken over them in order.
 fn station_max(
     samples: &[Sample],
     count: usize,
     f: impl Fn(&Sample) -> &Vec<f64>,
     offset: impl Fn(usize) -> f64,
 ) -> Vec<f64> {
-    (0..count)
-        .map(|i| {
-            samples
-                .iter()
-                .map(|s| (f(s)[i] - offset(i)).abs())
-                .fold(0.0, f64::max)
-        })
-        .collect()
+    let offsets: Vec<f64> = (0..count).map(offset).collect();
+    let mut max = vec![0.0; count];
+    for s in samples {
+        let values = &f(s)[..count];
+        for ((m, x), o) in max.iter_mut().zip(values).zip(&offsets) {
+            *m = f64::max(*m, (x - o).abs());
+        }
+    }
+    max
 }
 
 /// The largest of some DAFs, None where there is none.
