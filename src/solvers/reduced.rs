@@ -319,7 +319,7 @@ impl Responses {
             &self.residual_sums,
             &self.residual_rows,
             weight_columns,
-            forces,
+            (forces, many_local(forces, weight_columns)),
             (dense, &mut out.forces),
             &mut out.values,
         );
@@ -332,18 +332,24 @@ impl Responses {
     }
 
     /// The quasi-static displacement functionals' values of the column forces `forces`
-    /// (rows × forces).
-    fn quasi_static(&self, weight_columns: usize, forces: &[ColumnForce]) -> Vec<f64> {
-        let mut values = vec![0.0; self.static_rows.nrows() * forces.len()];
+    /// into `values` (rows × forces, resized), `many` whether their local entries are many
+    /// ([`many_local`], of the passage they are a block of).
+    fn quasi_static(
+        &self,
+        weight_columns: usize,
+        (forces, many): (&[ColumnForce], bool),
+        values: &mut Vec<f64>,
+    ) {
+        values.clear();
+        values.resize(self.static_rows.nrows() * forces.len(), 0.0);
         apply_forces(
             &self.static_sums,
             &self.static_rows,
             weight_columns,
-            forces,
+            (forces, many),
             (&[], &mut Vec::new()),
-            &mut values,
+            values,
         );
-        values
     }
 }
 
@@ -1039,7 +1045,9 @@ impl ReducedModel {
     }
 
     /// The quasi-static responses of `load`'s weight with its front at c t for each of
-    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight, those of `record`.
+    /// `times`, linear about the prestressed state: P K_T0⁻¹ F_weight, those of `record`;
+    /// recovered [`RECOVERY_BLOCK`] positions at a time, as a passage's steps are, so that
+    /// their values are read back while still in cache.
     pub fn quasi_static(
         &self,
         bridge: &PrestressedBridge,
@@ -1052,17 +1060,29 @@ impl ReducedModel {
             .iter()
             .map(|&t| self.loading(&weight, t, false).weight)
             .collect();
-        let scalars = self.scalars.quasi_static(self.weight_columns, &forces);
-        let fields = (record == Recording::All)
-            .then(|| self.fields.quasi_static(self.weight_columns, &forces));
+        let all = record == Recording::All;
         let zero = vec![0.0; bridge.probes.acceleration.len()];
         let (zero, zero_fields) = zero.split_at(2);
+        let (mut scalars, mut fields) = (Vec::new(), Vec::new());
+        let w = self.weight_columns;
+        let many = many_local(&forces, w);
         let mut samples = Vec::with_capacity(times.len());
-        let Ok(()) = self.each_step(&scalars, zero, fields.as_deref(), zero_fields, |d, a, _| {
-            let t = times[samples.len()];
-            samples.push(self.sample(bridge, d, a, t, load.front(t)));
-            Ok::<(), std::convert::Infallible>(())
-        });
+        for (times, forces) in times
+            .chunks(RECOVERY_BLOCK)
+            .zip(forces.chunks(RECOVERY_BLOCK))
+        {
+            self.scalars.quasi_static(w, (forces, many), &mut scalars);
+            if all {
+                self.fields.quasi_static(w, (forces, many), &mut fields);
+            }
+            let fields = all.then_some(fields.as_slice());
+            let mut times = times.iter();
+            let Ok(()) = self.each_step(&scalars, zero, fields, zero_fields, |d, a, _| {
+                let t = *times.next().expect("a time per position");
+                samples.push(self.sample(bridge, d, a, t, load.front(t)));
+                Ok::<(), std::convert::Infallible>(())
+            });
+        }
         samples
     }
 
@@ -1434,15 +1454,23 @@ impl ColumnForce {
     }
 }
 
+/// Whether the column forces `forces` have many entries of their own: more than an eighth
+/// of the `weight_columns` × forces a matrix product over them would read.
+fn many_local(forces: &[ColumnForce], weight_columns: usize) -> bool {
+    let local: usize = forces.iter().map(|f| f.local.len()).sum();
+    8 * local > weight_columns * forces.len()
+}
+
 /// `matrix` (rows × columns) applied to the column forces of a block of steps, added to
 /// `values` (rows × steps): the forces' running-sum parts column by column; their own
 /// columns, with the dense forces `dense` (columns × steps, empty for none), as one matrix
-/// product (its columns gathered in `scratch`) where they are many, else column by column.
+/// product (its columns gathered in `scratch`) where there are dense forces or `many`
+/// ([`many_local`]), else column by column.
 fn apply_forces(
     sums: &DMatrix<f64>,
     matrix: &DMatrix<f64>,
     weight_columns: usize,
-    forces: &[ColumnForce],
+    (forces, many): (&[ColumnForce], bool),
     (dense, scratch): (&[f64], &mut Vec<f64>),
     values: &mut [f64],
 ) {
@@ -1453,8 +1481,7 @@ fn apply_forces(
     } else {
         matrix.ncols()
     };
-    let local: usize = forces.iter().map(|f| f.local.len()).sum();
-    let product = !dense.is_empty() || 8 * local > d * k;
+    let product = !dense.is_empty() || many;
     if product {
         scratch.clear();
         scratch.extend_from_slice(dense);
