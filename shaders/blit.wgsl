@@ -1,8 +1,5 @@
-// Full-viewport passes inside egui's render pass, one triangle covering the viewport egui
-// set for a paint callback: the copy of the 3D view's resolved image (sampled texel for
-// texel), and the plain fills of large opaque rectangles, whose colour is the pass's
-// blend constant (the fill pipeline blends Constant × 1 + Zero × dst), so that one
-// pipeline draws every colour without a uniform.
+// The copy of the 3D view's resolved image into egui's render pass: one triangle covering
+// the viewport egui set for the paint callback, sampled texel for texel.
 
 @group(0) @binding(0) var image: texture_2d<f32>;
 @group(0) @binding(1) var image_sampler: sampler;
@@ -25,9 +22,4 @@ fn vs_main(@builtin(vertex_index) i: u32) -> VertexOut {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return textureSample(image, image_sampler, in.uv);
-}
-
-@fragment
-fn fs_fill() -> @location(0) vec4<f32> {
-    return vec4<f32>(1.0);
 }

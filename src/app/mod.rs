@@ -6,7 +6,7 @@ pub mod append_only;
 pub mod code_check;
 pub mod curves;
 pub mod envelope_job;
-pub mod fills;
+pub mod flat_shapes;
 pub mod fonts;
 pub mod load_choice;
 pub mod model_choice;
@@ -262,7 +262,7 @@ pub struct TiedArchApp {
 impl TiedArchApp {
     /// Builds the app: installs the wgpu pipeline and starts the solver thread.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> std::io::Result<Self> {
-        let gpu = view3d::install(cc) && fills::install(cc);
+        let gpu = view3d::install(cc) && flat_shapes::install(cc);
         fonts::install_fallback(&cc.egui_ctx);
         let ctx = cc.egui_ctx.clone();
         let solver = SolverHandle::spawn(
@@ -767,7 +767,7 @@ pub fn run_native(options: AppOptions) -> Result<(), String> {
         wgpu_options: eframe::egui_wgpu::WgpuConfiguration::default()
             .with_surface_config(eframe::egui_wgpu::SurfaceConfig::HIGH_THROUGHPUT),
         // Undithered, as the kittest snapshots are: egui's flat colours do not dither
-        // anyway, and our own fills and flat shapes (`fills`) then give egui's pixels.
+        // anyway, and our flat shapes (`flat_shapes`) then give egui's pixels.
         dithering: false,
         ..Default::default()
     };

@@ -1,10 +1,12 @@
 //! egui's untextured triangles drawn inside its render pass with `flat.wgsl`, a shader
-//! without texture sampling. On lavapipe (llvmpipe) egui-wgpu 0.37's fragment shader costs
-//! about 73 CPU-ns a pixel whatever it draws ([`super::fill`]); a plain rectangle, line or
-//! curve samples only the font atlas's white texel, so its fragments are the vertex colour,
-//! which this shader gives for the price of a plain fragment. The vertices are egui's
-//! (`epaint::Vertex`: position in points, texture coordinate, sRGBA colour, 20 bytes),
-//! taken as bytes so that the renderer stays free of egui.
+//! without texture sampling. On lavapipe (llvmpipe, Mesa 22.3) egui-wgpu 0.37's fragment
+//! shader costs about 73 CPU-ns a pixel whatever it draws, 7 times a plain textured
+//! fragment: llvmpipe runs both sides of its branch on `predictable_texture_filtering`,
+//! the software side's four texel loads with integer wrapping included. A plain
+//! rectangle, line or curve samples only the font atlas's white texel, so its fragments
+//! are the vertex colour, which this shader gives for the price of a plain fragment. The
+//! vertices are egui's (`epaint::Vertex`: position in points, texture coordinate, sRGBA
+//! colour, 20 bytes), taken as bytes so that the renderer stays free of egui.
 
 use super::pipeline::{plain_pipeline, uniform_layout};
 use wgpu::util::DeviceExt;

@@ -3,7 +3,6 @@
 //! solver snapshots and never changes them.
 
 pub mod camera;
-pub mod fill;
 pub mod flat;
 pub mod geometry;
 pub mod mesh;

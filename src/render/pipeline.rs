@@ -10,8 +10,7 @@ use wgpu::util::DeviceExt;
 
 /// The WGSL source of the member shader.
 pub const MEMBERS_WGSL: &str = include_str!("../../shaders/members.wgsl");
-/// The WGSL source of the full-viewport passes into egui's pass: the view's copy and the
-/// plain fills ([`super::fill`]).
+/// The WGSL source of the view's copy into egui's pass.
 pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");
 
 /// The depth buffer's format (WebGL2 has it).
@@ -198,19 +197,6 @@ pub(super) fn uniform_layout(
     (pipeline_layout, bind_group)
 }
 
-/// A pipeline of one triangle covering the viewport (`blit.wgsl`'s `vs_main`), fragment
-/// entry point `fragment`, writing `format` with `blend`, no depth, one sample.
-pub(super) fn viewport_pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    shader: &wgpu::ShaderModule,
-    fragment: &str,
-    format: wgpu::TextureFormat,
-    blend: Option<wgpu::BlendState>,
-) -> wgpu::RenderPipeline {
-    plain_pipeline(device, layout, shader, &[], fragment, format, blend)
-}
-
 /// A pipeline of `shader`'s `vs_main` reading vertex `buffers`, drawing triangle lists
 /// without culling, fragment entry point `fragment`, writing `format` with `blend`, no
 /// depth, one sample.
@@ -334,8 +320,15 @@ impl MembersPipeline {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline =
-            viewport_pipeline(device, &pipeline_layout, &shader, "fs_main", format, None);
+        let pipeline = plain_pipeline(
+            device,
+            &pipeline_layout,
+            &shader,
+            &[],
+            "fs_main",
+            format,
+            None,
+        );
         (pipeline, layout)
     }
 
