@@ -1520,10 +1520,7 @@ impl ColumnForce {
     /// Adds `matrix` F to `out`, with `sums` the matrix applied to the running sums; the
     /// columns of its own only where `local`.
     fn apply(&self, sums: &DMatrix<f64>, matrix: &DMatrix<f64>, local: bool, out: &mut [f64]) {
-        fn column(m: &DMatrix<f64>, c: usize) -> &[f64] {
-            let rows = m.nrows();
-            &m.as_slice()[c * rows..(c + 1) * rows]
-        }
+        let (sums, matrix) = (view(sums), view(matrix));
         let mut axpy = |factor: f64, column: &[f64]| {
             out.iter_mut()
                 .zip(column)
