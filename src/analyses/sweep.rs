@@ -142,16 +142,39 @@ impl Case {
     }
 }
 
+impl CaseSettings {
+    /// The moving mass's stability limit with the whole span loaded, m/s (a strip with the
+    /// centripetal term, [`ModalFacts::stability_limit`]), and the same limit again where
+    /// this case's strip covers the whole span and runs faster: past it no DAF is a design
+    /// value, and the case is not run.
+    fn stability(&self, variant: &Variant) -> Result<(Option<f64>, Option<f64>), Error> {
+        let limit = match &self.settings.load {
+            MovingLoad::Strip(strip) if strip.terms.centripetal => {
+                variant.facts.stability_limit(&variant.bridge, strip.mass)?
+            }
+            _ => None,
+        };
+        let unstable = limit.filter(|&c| self.lp_ratio >= 1.0 && self.settings.load.speed() > c);
+        Ok((limit, unstable))
+    }
+}
+
 /// Builds the reduced model the `cases` (on `variant`, each with the strip or a train of
-/// its axles) need at the highest cut-off ([`ModalFacts::prepare_reduced`]). A case that
-/// cannot be set up is passed over (it fails with its own error when run).
+/// its axles) need at the highest cut-off ([`ModalFacts::prepare_reduced`]). A case past
+/// the moving mass's stability limit is not run ([`CaseRun::start`]), so its cut-off does
+/// not count; a case that cannot be set up is passed over (it fails with its own error when
+/// run).
 pub fn prepare<'a>(
     variant: &Variant,
     cases: impl IntoIterator<Item = (&'a Case, Option<&'a [Axle]>)>,
 ) -> Result<(), Error> {
     let settings: Vec<TransientSettings> = cases
         .into_iter()
-        .filter_map(|(case, axles)| Some(case.settings(variant, axles).ok()?.settings))
+        .filter_map(|(case, axles)| {
+            let settings = case.settings(variant, axles).ok()?;
+            let (_, unstable) = settings.stability(variant).ok()?;
+            unstable.is_none().then_some(settings.settings)
+        })
         .collect();
     variant.facts.prepare_reduced(&variant.bridge, &settings)
 }
@@ -308,26 +331,18 @@ impl CaseRun {
     ) -> Result<Self, Error> {
         let start = web_time::Instant::now();
         let scenario = &variant.bridge.scenario;
+        let case_settings = case.settings(variant, axles)?;
+        let (stability_limit, unstable) = case_settings.stability(variant)?;
         let CaseSettings {
             mut settings,
             speed,
             theta,
             lp_ratio,
-        } = case.settings(variant, axles)?;
+        } = case_settings;
         let linearised = settings.linearised;
         settings.record = record;
         let ga = transient::integrator(settings.rho_inf)?;
         let method = settings.method;
-        // A strip with the centripetal term that covers the whole span: past the loaded
-        // bridge's stability limit no DAF is a design value, and none is computed.
-        let stability_limit = match &settings.load {
-            MovingLoad::Strip(strip) if strip.terms.centripetal => {
-                variant.facts.stability_limit(&variant.bridge, strip.mass)?
-            }
-            _ => None,
-        };
-        let unstable = stability_limit
-            .filter(|&c| lp_ratio >= 1.0 && settings.load.speed() > c && axles.is_none());
         let stepper = match unstable {
             Some(_) => None,
             None => Some(variant.facts.stepper(&variant.bridge, settings)?),
