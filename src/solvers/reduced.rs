@@ -96,10 +96,21 @@ const SMALL_PRODUCT: usize = 5;
 /// The largest cut-off accepted, Hz.
 pub const MAX_CUTOFF_HZ: f64 = 1e6;
 
-/// A mode whose track-line participation ∫ Φ̄_i² dX1 in a direction i is below this
-/// fraction of the largest vertical one has none in that direction (lateral and torsional
-/// modes of a symmetric bridge under a centred load: round-off).
-pub const TRACK_PARTICIPATION: f64 = 1e-12;
+/// A mode whose track-line participation ∫ Φ̄_i² dX1 in a direction i is at most this
+/// fraction of the largest vertical one is left out in that direction: the load reaches it
+/// by at most √10⁻⁷ ≈ 3 × 10⁻⁴ of the amplitude of the mode it reaches most, and the static
+/// correction keeps its quasi-static response exactly, so only its dynamic part, of that
+/// order again, is lost. On paper-300 about 40 % of the modes below a cut-off are such
+/// (hangers, the ribs' lateral bending: a continuum of participations from 10⁻¹⁵ to 10⁻⁸),
+/// and the passages converge as the threshold drops, against keeping every mode above
+/// 10⁻¹²: NSA's strip at ϑ = 0.38 (162 modes) every DAF within 1.2 × 10⁻³ (relative) at 10⁻³
+/// (49 modes), 1.2 × 10⁻⁵ at 10⁻⁴ (80), 1.7 × 10⁻⁷ at 10⁻⁵ (92), 4 × 10⁻¹⁰ at 10⁻⁶ (94). At
+/// this value, every DAF of `tiedarch paper` (361 passages, distributions included) within
+/// 2.2 × 10⁻⁸, of the Fig. 5 sweep within 5.7 × 10⁻⁷, of a strip 3 m off the axis on 11 and 15
+/// hangers (lateral and torsional modes do reach it) within 6.3 × 10⁻⁷; the HSLM-A envelope's
+/// CSV unchanged. Test
+/// `the_modes_the_track_line_barely_reaches_change_no_recorded_response`.
+pub const TRACK_PARTICIPATION: f64 = 1e-7;
 
 /// The block of steps recorded together: [`ReducedTransient`] integrates the modal
 /// coordinates step by step (they need nothing else), and recovers the responses of up
@@ -591,7 +602,13 @@ impl ReducedModel {
         }
         let omega2: Vec<f64> = below.iter().map(|&i| pairs.values[i].max(0.0)).collect();
         let shapes = DMatrix::from_fn(n, below.len(), |i, j| pairs.vectors[below[j]][i]);
-        Self::with_modes(bridge, cutoff_hz, (omega2, shapes), None)
+        Self::with_modes(
+            bridge,
+            cutoff_hz,
+            (omega2, shapes),
+            None,
+            TRACK_PARTICIPATION,
+        )
     }
 
     /// The reduced model of the same bridge at a lower cut-off without a Lanczos run of
@@ -620,6 +637,7 @@ impl ReducedModel {
                 shapes.columns(0, below).into_owned(),
             ),
             Some(self),
+            TRACK_PARTICIPATION,
         )
     }
 
@@ -643,6 +661,7 @@ impl ReducedModel {
         cutoff_hz: f64,
         (omega2, shapes): (Vec<f64>, DMatrix<f64>),
         higher: Option<&Self>,
+        participation: f64,
     ) -> Result<Self, Error> {
         let model = &bridge.model;
         let e = bridge.scenario.load.eccentricity;
@@ -652,7 +671,8 @@ impl ReducedModel {
             .iter()
             .map(|&el| girder_local_shapes(model, el, &shapes))
             .collect();
-        let (kept, directions) = track_modes(model, &girder, &locals, e, omega2.len());
+        let (kept, directions) =
+            track_modes(model, &girder, &locals, e, omega2.len(), participation);
         if kept.is_empty() {
             return Err(InputError::invalid(
                 "run.modal_cutoff_hz",
@@ -1301,17 +1321,18 @@ fn girder_local_shapes(model: &Model, el: usize, shapes: &DMatrix<f64>) -> DMatr
 
 /// The modes the track line reaches, and the directions they move it in: from the
 /// track-line participation of every mode in every direction, ∫ Φ̄_i² dX1, those above
-/// [`TRACK_PARTICIPATION`] of the largest vertical one, in Ū3 (where gravity acts) and in
-/// every direction the modes so kept move (the moving mass couples modes direction by
-/// direction), until no direction is added.
+/// `participation` ([`TRACK_PARTICIPATION`]) of the largest vertical one, in Ū3 (where
+/// gravity acts) and in every direction the modes so kept move (the moving mass couples
+/// modes direction by direction), until no direction is added.
 fn track_modes(
     model: &Model,
     girder: &[usize],
     locals: &[DMatrix<f64>],
     e: f64,
     r: usize,
+    participation: f64,
 ) -> (Vec<usize>, [bool; 3]) {
-    let mut participation = vec![[0.0; 3]; r];
+    let mut reached = vec![[0.0; 3]; r];
     for (&el, p) in girder.iter().zip(locals) {
         let length = model.beams[el].length;
         integrate(0.0, 1.0, length, |xi, dx| {
@@ -1319,13 +1340,13 @@ fn track_modes(
             for i in 0..3 {
                 let values = n[i].transpose() * p;
                 for (j, v) in values.iter().enumerate() {
-                    participation[j][i] += dx * v * v;
+                    reached[j][i] += dx * v * v;
                 }
             }
         });
     }
-    let vertical = participation.iter().map(|p| p[2]).fold(0.0, f64::max);
-    let moves = |j: usize, i: usize| participation[j][i] > TRACK_PARTICIPATION * vertical;
+    let vertical = reached.iter().map(|p| p[2]).fold(0.0, f64::max);
+    let moves = |j: usize, i: usize| reached[j][i] > participation * vertical;
     let mut directions = [false, false, true];
     loop {
         let kept: Vec<usize> = (0..r)
@@ -2601,7 +2622,7 @@ mod tests {
                 higher.found.0[..below].to_vec(),
                 higher.found.1.columns(0, below).into_owned(),
             );
-            let fresh = ReducedModel::with_modes(bridge, cutoff, modes, None)
+            let fresh = ReducedModel::with_modes(bridge, cutoff, modes, None, TRACK_PARTICIPATION)
                 .unwrap_or_else(|e| panic!("{e}"));
             let shares = restricted.len() > SMALL_PRODUCT;
             assert_eq!(shares, cutoff > 100.0, "{} modes", restricted.len());
@@ -2611,6 +2632,57 @@ mod tests {
             );
             assert!(Arc::ptr_eq(&restricted.flexibility, &higher.flexibility));
             assert_same(bridge, restricted, fresh);
+        }
+    }
+
+    #[test]
+    fn the_modes_the_track_line_barely_reaches_change_no_recorded_response() {
+        // paper-300's NSA strip at ϑ = 0.38 on the 9.52 Hz level: on the modes above
+        // TRACK_PARTICIPATION and on every mode found that the track line reaches at all
+        // (above 1e-12 of the largest vertical participation), every recorded DAF (the
+        // static correction's quasi-static reference included) within 1e-6, with at least
+        // a third of the modes left out.
+        use crate::analyses::passage::{self, ModalFacts};
+        let scenario = Scenario::load("paper-300", &[]).unwrap_or_else(|e| panic!("{e}"));
+        let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap_or_else(|e| panic!("{e}")));
+        let facts = ModalFacts::of(&bridge).unwrap_or_else(|e| panic!("{e}"));
+        let speed = 0.38 * bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
+        let mut settings =
+            TransientSettings::strip(&bridge, MassModel::Nsa.terms(), speed, 1.0, true);
+        settings.method = Method::Modal;
+        let cutoff = cutoff_hz(&settings, facts.rule, bridge.model.span);
+        let kept = ReducedModel::new(&bridge, cutoff).unwrap_or_else(|e| panic!("{e}"));
+        let every = ReducedModel::with_modes(&bridge, cutoff, kept.found.clone(), None, 1e-12)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            3 * kept.len() <= 2 * every.len(),
+            "{} of {} modes kept",
+            kept.len(),
+            every.len()
+        );
+        let dafs = |model: ReducedModel| {
+            let mut run = ReducedTransient::new(
+                Arc::clone(&bridge),
+                settings.clone(),
+                facts.rule,
+                Arc::new(model),
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+            let diverged =
+                passage::step_to_end(&mut run, &|| false).unwrap_or_else(|e| panic!("{e}"));
+            assert!(diverged.is_none(), "{diverged:?}");
+            let start = web_time::Instant::now();
+            let result = passage::evaluate(&bridge, &facts, &run, true, None, start)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let dafs = result.dafs.unwrap_or_else(|| panic!("no DAFs"));
+            serde_json::to_value(dafs).unwrap_or_else(|e| panic!("{e}"))
+        };
+        let (a, b) = (dafs(kept), dafs(every));
+        let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
+        assert_eq!(a.len(), 11, "{a:?}");
+        for (name, x) in a {
+            let [x, y] = [x, &b[name]].map(|v| v.as_f64().unwrap_or_else(|| panic!("{name}")));
+            assert!((x / y - 1.0).abs() <= 1e-6, "{name}: {x} against {y}");
         }
     }
 
