@@ -496,6 +496,34 @@ fn add_cubic(out: &mut [f64], cubic: &DMatrix<f64>, coefficients: [f64; 4]) {
     }
 }
 
+/// The projections Φ̄ᵀ x of the states `x` on a cubic's four columns (modes × 4,
+/// [`TrackElement::cubics`]), y[d][n] = Φ̄_nᵀ x_d: twelve dot products in one pass over
+/// the modes, each summed in their order from −0 as [`dot`] sums, so bit for bit its
+/// values, without waiting on one sum at a time.
+fn project(cubic: &DMatrix<f64>, x: [&[f64]; 3]) -> [[f64; 4]; 3] {
+    let (columns, r) = (cubic.as_slice(), cubic.nrows());
+    let (p0, rest) = columns.split_at(r);
+    let (p1, rest) = rest.split_at(r);
+    let (p2, p3) = rest.split_at(r);
+    let [x0, x1, x2] = x.map(|x| &x[..r]);
+    let mut y = [[-0.0; 4]; 3];
+    for (((((c0, c1), c2), c3), a), (b, c)) in p0
+        .iter()
+        .zip(p1)
+        .zip(p2)
+        .zip(p3)
+        .zip(x0)
+        .zip(x1.iter().zip(x2))
+    {
+        for (y, x) in y.iter_mut().zip([a, b, c]) {
+            for (y, c) in y.iter_mut().zip([c0, c1, c2, c3]) {
+                *y += c * x;
+            }
+        }
+    }
+    y
+}
+
 /// The girder elements in X1 order: the track line's.
 fn track_girder(model: &Model) -> Vec<usize> {
     let mut girder: Vec<usize> = model.girder_elements.clone();
@@ -1466,10 +1494,7 @@ impl Stations {
                 let y = match projected.iter().find(|(key, _)| *key == (*e, *i)) {
                     Some((_, y)) => *y,
                     None => {
-                        let cubic = &model.track[*e].cubics[*i];
-                        let y = x.map(|x| {
-                            std::array::from_fn(|n| dot(cubic.column(n).as_slice(), x.as_slice()))
-                        });
+                        let y = project(&model.track[*e].cubics[*i], x.map(|x| x.as_slice()));
                         projected.push(((*e, *i), y));
                         y
                     }
@@ -1942,16 +1967,15 @@ impl Effective {
             });
             for i in (0..3).filter(|&i| model.directions[i]) {
                 let cubic = &model.track[e].cubics[i];
+                let projected = project(cubic, x.map(|x| x.as_slice()));
                 let mut g = [0.0; 4];
-                for (block, x) in blocks
+                for (block, y) in blocks
                     .iter()
-                    .zip(x)
-                    .filter_map(|(b, x)| Some((b.as_ref()?, x)))
+                    .zip(&projected)
+                    .filter_map(|(b, y)| Some((b.as_ref()?, y)))
                 {
-                    let y: [f64; 4] =
-                        std::array::from_fn(|b| dot(cubic.column(b).as_slice(), x.as_slice()));
                     for (g, row) in g.iter_mut().zip(block) {
-                        *g += sign * dot(row, &y);
+                        *g += sign * dot(row, y);
                     }
                 }
                 add_cubic(out.as_mut_slice(), cubic, g);
@@ -1978,7 +2002,9 @@ impl Effective {
             .collect();
         let directions: Vec<usize> = (0..3).filter(|&i| model.directions[i]).collect();
         let limit = update_limit(model.len()) / 4;
-        if changed.len() * directions.len() > limit {
+        // The factorised step's stations' blocks are all in the update, one key each (a
+        // train's many axles: too many to update, known before any term is formed).
+        if changed.len() * directions.len() > limit || reference.blocks.len() > limit {
             return false;
         }
         let mut terms = Vec::new();
