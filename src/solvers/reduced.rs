@@ -987,15 +987,15 @@ impl ReducedModel {
     /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`:
     /// its weight to the modal force where [`Loading::modal`], else to the columns, and its
     /// moving-mass terms as rank-one stations (one per direction the modes move in). The
-    /// track rows are formed only where the columns or the stations need them (a moving
-    /// force's modal weight needs none), its vertical row alone where they need no other.
+    /// track rows are formed only where the columns need them (the modal terms are the
+    /// cubics'), its vertical row alone where they need no other.
     fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
         let e = self.eccentricity;
         let moves = [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
             .iter()
             .any(|x| *x != 0.0);
-        let rows = moves.then(|| track_rows(&BeamShape::at(xi, t.length), e).0);
+        let rows = (moves && !out.modal).then(|| track_rows(&BeamShape::at(xi, t.length), e).0);
         let powers = cubic_powers(xi, t.length);
         // Σ_d factor_d Φ̄^(d) in the cubic's coefficients: the powers' coefficients combined.
         let combine = |terms: &[(usize, f64)]| {
@@ -1031,9 +1031,9 @@ impl ReducedModel {
                 }
             }
         }
-        let Some(n) = rows else {
+        if !moves {
             return;
-        };
+        }
         let coefficients = [
             combine(&[(0, 1.0)]),
             combine(&[(0, w.mass)]),
@@ -1041,7 +1041,9 @@ impl ReducedModel {
             combine(&[(2, w.centripetal), (1, w.convective)]),
         ];
         for i in (0..3).filter(|&i| self.directions[i]) {
-            out.stations.points.push((k, n[i]));
+            if let Some(n) = &rows {
+                out.stations.points.push((k, n[i]));
+            }
             out.stations.cubics.push(((k, i), coefficients));
         }
     }
@@ -1472,7 +1474,8 @@ struct Weights {
 /// ([`TrackElement::cubics`]), formed as modes-long rows only for a factorisation.
 #[derive(Debug, Clone, Default)]
 struct Stations {
-    /// The track element and the track row n_i (its test function) of each.
+    /// The track element and the track row n_i (its test function) of each, for its
+    /// column forces: none where [`Loading::modal`], whose terms are the cubics'.
     points: Vec<(usize, Row12)>,
     /// Each one's track element and direction, and the coefficients of its a, b_M, b_C,
     /// b_K rows in that element's cubic: p_a, p_b.
@@ -1633,7 +1636,7 @@ struct Loading {
 impl Loading {
     /// Whether it carries a moving mass.
     fn moves_mass(&self) -> bool {
-        !self.stations.points.is_empty()
+        !self.stations.cubics.is_empty()
             || (!self.whole.is_empty() && self.factors.iter().any(|f| *f != 0.0))
     }
 
