@@ -1494,7 +1494,7 @@ impl Stations {
         self.cubics
             .iter()
             .map(|((e, i), [_, b @ ..])| {
-                let y = match projected.iter().find(|(key, _)| *key == (*e, *i)) {
+                let y = match projected.iter().rev().find(|(key, _)| *key == (*e, *i)) {
                     Some((_, y)) => *y,
                     None => {
                         let y = project(&model.track[*e].cubics[*i], x.map(|x| x.as_slice()));
@@ -1656,7 +1656,7 @@ impl Loading {
         let stations = &self.stations;
         let mut gathered: Vec<(BlockKey, [f64; 4])> = Vec::new();
         for ((key, [a, ..]), value) in stations.cubics.iter().zip(stations.values(model, x)) {
-            let at = match gathered.iter().position(|(k, _)| k == key) {
+            let at = match gathered.iter().rposition(|(k, _)| k == key) {
                 Some(at) => at,
                 None => {
                     gathered.push((*key, [0.0; 4]));
@@ -1750,9 +1750,12 @@ enum Factors {
 /// A track element and a direction the modes move in: the cubic Φ̄ of a [`Block`].
 type BlockKey = (usize, usize);
 
-/// Adds `sign` × `block` to the entry of `key` in `blocks`.
+/// Adds `sign` × `block` to the entry of `key` in `blocks` (one per key). Keys are looked
+/// up from the last one added, as in [`Stations::values`] and [`Loading::add_stations`]: a
+/// station's key is most often one of the last (its point's other directions, the other
+/// axle of a bogie), and a train's dozens of stations would otherwise cost their square.
 fn add_block(blocks: &mut Vec<(BlockKey, Block)>, key: BlockKey, block: &Block, sign: f64) {
-    let at = match blocks.iter().position(|(k, _)| *k == key) {
+    let at = match blocks.iter().rposition(|(k, _)| *k == key) {
         Some(at) => at,
         None => {
             blocks.push((key, [[0.0; 4]; 4]));
