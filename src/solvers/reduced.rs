@@ -507,6 +507,34 @@ fn add_cubic(out: &mut [f64], cubic: &DMatrix<f64>, coefficients: [f64; 4]) {
     }
 }
 
+/// The projections Φ̄ᵀ x of the states `x` on a cubic's four columns (modes × 4,
+/// [`TrackElement::cubics`]), y[d][n] = Φ̄_nᵀ x_d: twelve dot products in one pass over
+/// the modes, each summed in their order from −0 as [`dot`] sums, so bit for bit its
+/// values, without waiting on one sum at a time.
+fn project(cubic: &DMatrix<f64>, x: [&[f64]; 3]) -> [[f64; 4]; 3] {
+    let (columns, r) = (cubic.as_slice(), cubic.nrows());
+    let (p0, rest) = columns.split_at(r);
+    let (p1, rest) = rest.split_at(r);
+    let (p2, p3) = rest.split_at(r);
+    let [x0, x1, x2] = x.map(|x| &x[..r]);
+    let mut y = [[-0.0; 4]; 3];
+    for (((((c0, c1), c2), c3), a), (b, c)) in p0
+        .iter()
+        .zip(p1)
+        .zip(p2)
+        .zip(p3)
+        .zip(x0)
+        .zip(x1.iter().zip(x2))
+    {
+        for (y, x) in y.iter_mut().zip([a, b, c]) {
+            for (y, c) in y.iter_mut().zip([c0, c1, c2, c3]) {
+                *y += c * x;
+            }
+        }
+    }
+    y
+}
+
 /// The girder elements in X1 order: the track line's.
 fn track_girder(model: &Model) -> Vec<usize> {
     let mut girder: Vec<usize> = model.girder_elements.clone();
@@ -979,15 +1007,15 @@ impl ReducedModel {
     /// Adds one point of the track line, at ξ = `xi` on track element `k`, carrying `w`:
     /// its weight to the modal force where [`Loading::modal`], else to the columns, and its
     /// moving-mass terms as rank-one stations (one per direction the modes move in). The
-    /// track rows are formed only where the columns or the stations need them (a moving
-    /// force's modal weight needs none), its vertical row alone where they need no other.
+    /// track rows are formed only where the columns need them (the modal terms are the
+    /// cubics'), its vertical row alone where they need no other.
     fn station(&self, out: &mut Loading, k: usize, xi: f64, w: Weights) {
         let t = &self.track[k];
         let e = self.eccentricity;
         let moves = [w.mass, w.coriolis, w.centripetal, w.flux, w.convective]
             .iter()
             .any(|x| *x != 0.0);
-        let rows = moves.then(|| track_rows(&BeamShape::at(xi, t.length), e).0);
+        let rows = (moves && !out.modal).then(|| track_rows(&BeamShape::at(xi, t.length), e).0);
         let powers = cubic_powers(xi, t.length);
         // Σ_d factor_d Φ̄^(d) in the cubic's coefficients: the powers' coefficients combined.
         let combine = |terms: &[(usize, f64)]| {
@@ -1023,9 +1051,9 @@ impl ReducedModel {
                 }
             }
         }
-        let Some(n) = rows else {
+        if !moves {
             return;
-        };
+        }
         let coefficients = [
             combine(&[(0, 1.0)]),
             combine(&[(0, w.mass)]),
@@ -1033,7 +1061,9 @@ impl ReducedModel {
             combine(&[(2, w.centripetal), (1, w.convective)]),
         ];
         for i in (0..3).filter(|&i| self.directions[i]) {
-            out.stations.points.push((k, n[i]));
+            if let Some(n) = &rows {
+                out.stations.points.push((k, n[i]));
+            }
             out.stations.cubics.push(((k, i), coefficients));
         }
     }
@@ -1465,7 +1495,8 @@ struct Weights {
 /// ([`TrackElement::cubics`]), formed as modes-long rows only for a factorisation.
 #[derive(Debug, Clone, Default)]
 struct Stations {
-    /// The track element and the track row n_i (its test function) of each.
+    /// The track element and the track row n_i (its test function) of each, for its
+    /// column forces: none where [`Loading::modal`], whose terms are the cubics'.
     points: Vec<(usize, Row12)>,
     /// Each one's track element and direction, and the coefficients of its a, b_M, b_C,
     /// b_K rows in that element's cubic: p_a, p_b.
@@ -1484,13 +1515,10 @@ impl Stations {
         self.cubics
             .iter()
             .map(|((e, i), [_, b @ ..])| {
-                let y = match projected.iter().find(|(key, _)| *key == (*e, *i)) {
+                let y = match projected.iter().rev().find(|(key, _)| *key == (*e, *i)) {
                     Some((_, y)) => *y,
                     None => {
-                        let cubic = &model.track[*e].cubics[*i];
-                        let y = x.map(|x| {
-                            std::array::from_fn(|n| dot(cubic.column(n).as_slice(), x.as_slice()))
-                        });
+                        let y = project(&model.track[*e].cubics[*i], x.map(|x| x.as_slice()));
                         projected.push(((*e, *i), y));
                         y
                     }
@@ -1629,7 +1657,7 @@ struct Loading {
 impl Loading {
     /// Whether it carries a moving mass.
     fn moves_mass(&self) -> bool {
-        !self.stations.points.is_empty()
+        !self.stations.cubics.is_empty()
             || (!self.whole.is_empty() && self.factors.iter().any(|f| *f != 0.0))
     }
 
@@ -1649,7 +1677,7 @@ impl Loading {
         let stations = &self.stations;
         let mut gathered: Vec<(BlockKey, [f64; 4])> = Vec::new();
         for ((key, [a, ..]), value) in stations.cubics.iter().zip(stations.values(model, x)) {
-            let at = match gathered.iter().position(|(k, _)| k == key) {
+            let at = match gathered.iter().rposition(|(k, _)| k == key) {
                 Some(at) => at,
                 None => {
                     gathered.push((*key, [0.0; 4]));
@@ -1743,9 +1771,12 @@ enum Factors {
 /// A track element and a direction the modes move in: the cubic Φ̄ of a [`Block`].
 type BlockKey = (usize, usize);
 
-/// Adds `sign` × `block` to the entry of `key` in `blocks`.
+/// Adds `sign` × `block` to the entry of `key` in `blocks` (one per key). Keys are looked
+/// up from the last one added, as in [`Stations::values`] and [`Loading::add_stations`]: a
+/// station's key is most often one of the last (its point's other directions, the other
+/// axle of a bogie), and a train's dozens of stations would otherwise cost their square.
 fn add_block(blocks: &mut Vec<(BlockKey, Block)>, key: BlockKey, block: &Block, sign: f64) {
-    let at = match blocks.iter().position(|(k, _)| *k == key) {
+    let at = match blocks.iter().rposition(|(k, _)| *k == key) {
         Some(at) => at,
         None => {
             blocks.push((key, [[0.0; 4]; 4]));
@@ -1963,16 +1994,15 @@ impl Effective {
             });
             for i in (0..3).filter(|&i| model.directions[i]) {
                 let cubic = &model.track[e].cubics[i];
+                let projected = project(cubic, x.map(|x| x.as_slice()));
                 let mut g = [0.0; 4];
-                for (block, x) in blocks
+                for (block, y) in blocks
                     .iter()
-                    .zip(x)
-                    .filter_map(|(b, x)| Some((b.as_ref()?, x)))
+                    .zip(&projected)
+                    .filter_map(|(b, y)| Some((b.as_ref()?, y)))
                 {
-                    let y: [f64; 4] =
-                        std::array::from_fn(|b| dot(cubic.column(b).as_slice(), x.as_slice()));
                     for (g, row) in g.iter_mut().zip(block) {
-                        *g += sign * dot(row, &y);
+                        *g += sign * dot(row, y);
                     }
                 }
                 add_cubic(out.as_mut_slice(), cubic, g);
@@ -1999,7 +2029,9 @@ impl Effective {
             .collect();
         let directions: Vec<usize> = (0..3).filter(|&i| model.directions[i]).collect();
         let limit = update_limit(model.len()) / 4;
-        if changed.len() * directions.len() > limit {
+        // The factorised step's stations' blocks are all in the update, one key each (a
+        // train's many axles: too many to update, known before any term is formed).
+        if changed.len() * directions.len() > limit || reference.blocks.len() > limit {
             return false;
         }
         let mut terms = Vec::new();
