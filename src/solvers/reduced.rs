@@ -101,7 +101,7 @@ pub const MAX_CUTOFF_HZ: f64 = 1e6;
 /// by at most √10⁻⁷ ≈ 3 × 10⁻⁴ of the amplitude of the mode it reaches most, and the static
 /// correction keeps its quasi-static response exactly, so only its dynamic part, of that
 /// order again, is lost. On paper-300 about 40 % of the modes below a cut-off are such
-/// (hangers, the ribs' lateral bending: a continuum of participations from 10⁻¹⁵ to 10⁻⁸),
+/// (a continuum of participations from 10⁻¹⁵ to 10⁻⁸, with no gap to cut at),
 /// and the passages converge as the threshold drops, against keeping every mode above
 /// 10⁻¹²: NSA's strip at ϑ = 0.38 (162 modes) every DAF within 1.2 × 10⁻³ (relative) at 10⁻³
 /// (49 modes), 1.2 × 10⁻⁵ at 10⁻⁴ (80), 1.7 × 10⁻⁷ at 10⁻⁵ (92), 4 × 10⁻¹⁰ at 10⁻⁶ (94). At
