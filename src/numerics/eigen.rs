@@ -9,7 +9,7 @@
 //! factorisation of K − σM; the Ritz pairs of the tridiagonal matrix are accepted when
 //! their residual bound |β_j s_ji| is below the tolerance.
 
-use super::linear::{LinearSolver, add_scaled, diagonal, dot, multiply};
+use super::linear::{LinearSolver, SparseRows, add_scaled, diagonal, dot};
 use crate::assembly::SparseMatrix;
 use crate::error::{Instability, SolverError};
 use faer::diag::{DiagMut, DiagRef};
@@ -117,12 +117,15 @@ pub fn lanczos(
         }
         y
     };
+    // M by rows: its many products gathered, without its explicit zeros.
+    let m_rows = SparseRows::of(m);
+    let multiply = |x: &[f64]| m_rows.multiply(x);
     // Lanczos basis Q (M-orthonormal), M Q, column-major, and the tridiagonal coefficients.
     let mut basis: Vec<f64> = Vec::new();
     let mut m_basis: Vec<f64> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
-    let fresh = |seed: u64| op(multiply(m, &start_vector(m, seed)));
+    let fresh = |seed: u64| op(multiply(&start_vector(m, seed)));
     let mut w = fresh(0);
     let mut seed = 1;
     let step = |j: usize| match wanted {
@@ -147,12 +150,12 @@ pub fn lanczos(
         // other where the estimates say its orthogonality to the basis is lost.
         let forced = basis.is_empty() || restarted || orthogonality.second;
         // A fresh start's M-norm before it is orthogonalised.
-        let fresh_norm = restarted.then(|| dot(&w, &multiply(m, &w)).max(0.0).sqrt());
+        let fresh_norm = restarted.then(|| dot(&w, &multiply(&w)).max(0.0).sqrt());
         if forced {
             orthogonalise(&mut w, &basis, &m_basis, n);
             reorthogonalised += 1;
         }
-        let mut mw = multiply(m, &w);
+        let mut mw = multiply(&w);
         let mut squared = dot(&w, &mw);
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         let mut estimates = None;
@@ -168,7 +171,7 @@ pub fn lanczos(
             } else {
                 orthogonalise(&mut w, &basis, &m_basis, n);
                 reorthogonalised += 1;
-                mw = multiply(m, &w);
+                mw = multiply(&w);
                 squared = dot(&w, &mw);
             }
         }
@@ -204,7 +207,7 @@ pub fn lanczos(
             let last_beta = if exhausted {
                 0.0
             } else {
-                residual_norm(&w, (&basis, &m_basis), m, n)
+                residual_norm(&w, (&basis, &m_basis), &m_rows, n)
             };
             if let Some(mut pairs) = ritz_pairs(
                 (&alpha, &beta),
@@ -260,10 +263,10 @@ fn three_term(
 
 /// The M-norm of what of `w` the basis (and M Q beside it) does not span: the β after the
 /// tridiagonal's last row, for the Ritz pairs' error bounds.
-fn residual_norm(w: &[f64], (basis, m_basis): (&[f64], &[f64]), m: &SparseMatrix, n: usize) -> f64 {
+fn residual_norm(w: &[f64], (basis, m_basis): (&[f64], &[f64]), m: &SparseRows, n: usize) -> f64 {
     let mut r = w.to_vec();
     orthogonalise(&mut r, basis, m_basis, n);
-    dot(&r, &multiply(m, &r)).max(0.0).sqrt()
+    dot(&r, &m.multiply(&r)).max(0.0).sqrt()
 }
 
 /// The loss of orthogonality the basis may have before a new vector is orthogonalised

@@ -202,6 +202,67 @@ pub fn multiply(a: &SparseMatrix, x: &[f64]) -> Vec<f64> {
     y
 }
 
+/// A sparse matrix by rows (compressed sparse rows) without its explicit zeros, for many
+/// products y = A x with one matrix: each y_i gathered along its row, its entries in
+/// column order, is the sum [`multiply`] scatters into it in the same order, to the bit
+/// (an explicit zero, or a zero of x that `multiply` passes over, adds nothing but,
+/// perhaps, the sign of a zero sum). On paper-300's mass matrix, half of whose pattern
+/// (the stiffness's) is explicit zeros, a product takes about half the time.
+#[derive(Debug, Clone)]
+pub struct SparseRows {
+    row_ptr: Vec<usize>,
+    col_idx: Vec<usize>,
+    val: Vec<f64>,
+}
+
+impl SparseRows {
+    /// The rows of `a`.
+    pub fn of(a: &SparseMatrix) -> Self {
+        let col_ptr = a.symbolic().col_ptr();
+        let row_idx = a.symbolic().row_idx();
+        let entries = || {
+            (0..a.ncols()).flat_map(move |j| {
+                (col_ptr[j]..col_ptr[j + 1])
+                    .filter(|&k| a.val()[k] != 0.0)
+                    .map(move |k| (row_idx[k], j, a.val()[k]))
+            })
+        };
+        let mut row_ptr = vec![0; a.nrows() + 1];
+        for (i, _, _) in entries() {
+            row_ptr[i + 1] += 1;
+        }
+        for i in 0..a.nrows() {
+            row_ptr[i + 1] += row_ptr[i];
+        }
+        let mut next = row_ptr.clone();
+        let (mut col_idx, mut val) = (vec![0; row_ptr[a.nrows()]], vec![0.0; row_ptr[a.nrows()]]);
+        // Columns in ascending order: each row's entries come in column order.
+        for (i, j, v) in entries() {
+            (col_idx[next[i]], val[next[i]]) = (j, v);
+            next[i] += 1;
+        }
+        Self {
+            row_ptr,
+            col_idx,
+            val,
+        }
+    }
+
+    /// y = A x.
+    pub fn multiply(&self, x: &[f64]) -> Vec<f64> {
+        self.row_ptr
+            .windows(2)
+            .map(|row| {
+                let mut y = 0.0;
+                for k in row[0]..row[1] {
+                    y += self.val[k] * x[self.col_idx[k]];
+                }
+                y
+            })
+            .collect()
+    }
+}
+
 /// A + s B for two matrices of the same pattern.
 pub fn add_scaled(a: &SparseMatrix, s: f64, b: &SparseMatrix) -> SparseMatrix {
     let mut out = a.clone();
@@ -227,4 +288,39 @@ pub fn diagonal(a: &SparseMatrix) -> Vec<f64> {
                 .map_or(0.0, |k| a.val()[k])
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+
+    #[test]
+    fn products_by_rows_are_those_by_columns_to_the_bit() {
+        // 300 equations, a band of entries with explicit zeros among them, and a vector
+        // with zeros, in no particular order of magnitude.
+        let n: usize = 300;
+        let value = |i: usize| (i as f64 * 0.618_033_988_749).fract() - 0.5;
+        let mut triplets = Vec::new();
+        for i in 0..n {
+            for j in i.saturating_sub(7)..(i + 8).min(n) {
+                let v = if (i + 2 * j) % 3 == 0 {
+                    0.0
+                } else {
+                    value(31 * i + j) * 1e3_f64.powf(value(i * j))
+                };
+                triplets.push(Triplet::new(i, j, v));
+            }
+        }
+        let a = SparseMatrix::try_new_from_triplets(n, n, &triplets).unwrap();
+        let x: Vec<f64> = (0..n)
+            .map(|i| if i % 5 == 0 { 0.0 } else { value(7 * i + 3) })
+            .collect();
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(
+            bits(SparseRows::of(&a).multiply(&x)),
+            bits(multiply(&a, &x))
+        );
+        assert!(SparseRows::of(&a).val.len() < a.val().len());
+    }
 }
