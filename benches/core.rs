@@ -160,8 +160,9 @@ fn reduced(c: &mut Criterion) {
 
 /// The visualiser's DAF curves of paper-300 (the four models at 50 speeds, ϑ = 0.02 …
 /// 1.0, the strip, on the reduced model, on their own threads as in the app), from a
-/// built bridge with no reduced model yet: until the first 8 points have arrived, and
-/// until every case has ended.
+/// built bridge: its modes and base level (built side by side, as the app's load builds
+/// them), then the curves, until the first 8 points have arrived, and until every case
+/// has ended.
 #[cfg(feature = "gui")]
 fn curves(c: &mut Criterion) {
     use tiedarch::analyses::sweep::Variant;
@@ -175,7 +176,7 @@ fn curves(c: &mut Criterion) {
             b.iter(|| {
                 // A fresh reduced-model cache each time, as after a new bridge.
                 let fresh = Variant {
-                    facts: ModalFacts::of(&v.bridge).unwrap(),
+                    facts: ModalFacts::with_base_level(&v.bridge).unwrap(),
                     ..v.clone()
                 };
                 let mut job = Curves::start(fresh, None, &thetas, scale, true);

@@ -13,7 +13,8 @@ use crate::solvers::transient::{
     Method, Recording, StepOutcome, StepRule, Stepper, Transient, TransientSettings,
 };
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex};
+use std::cell::OnceCell;
+use std::sync::{Arc, Mutex, mpsc};
 
 /// The slot of one cut-off's reduced model: empty until built, locked while it is built.
 type Built = Arc<Mutex<Option<Arc<ReducedModel>>>>;
@@ -34,6 +35,37 @@ pub struct ModalFacts {
 }
 
 impl ModalFacts {
+    /// [`Self::of`] with the base level's reduced model ([`Self::base_cutoff_hz`]) built
+    /// beside the modes, on two threads where there are: its Lanczos run starts at once
+    /// and is told its cut-off, once the sixth mode is known, at its first convergence
+    /// check ([`ReducedModel::told`]). For a front end that builds the base level next
+    /// (the app: its stability limit, then its curves' first points); a failure of the
+    /// base level is left to its first use.
+    pub fn with_base_level(bridge: &PrestressedBridge) -> Result<Self, Error> {
+        let (tell, told) = mpsc::channel();
+        let (facts, base) = rayon::join(
+            move || {
+                let facts = Self::of(bridge);
+                // Fails only where the base level's build has ended already (its error).
+                let _ = tell.send(facts.as_ref().ok().map(Self::base_cutoff_hz));
+                facts
+            },
+            move || {
+                let cutoff = OnceCell::new();
+                ReducedModel::told(bridge, &|| {
+                    *cutoff.get_or_init(|| told.recv().ok().flatten())
+                })
+            },
+        );
+        let facts = facts?;
+        if let Ok(base) = base {
+            let slot = Arc::new(Mutex::new(Some(Arc::new(base))));
+            let mut slots = facts.reduced.lock().unwrap_or_else(|e| e.into_inner());
+            slots.push((facts.base_cutoff_hz(), slot));
+        }
+        Ok(facts)
+    }
+
     /// Computes the twelve lowest modes of the prestressed bridge.
     pub fn of(bridge: &PrestressedBridge) -> Result<Self, Error> {
         let modes = modal::modes(bridge, 12)?;
@@ -353,4 +385,30 @@ pub fn evaluate(
         modes: progress.modes,
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn the_base_level_built_beside_the_modes_is_the_one_built_after_them() {
+        // Its Lanczos run is told its cut-off at its first convergence check, once the
+        // modes are found: it must hold the same model, bit for bit (Debug prints each
+        // value's shortest round trip), as a build at that cut-off.
+        let scenario = Scenario::load("beam", &[]).unwrap_or_else(|e| panic!("{e}"));
+        let bridge = PrestressedBridge::new(&scenario).unwrap_or_else(|e| panic!("{e}"));
+        let facts = ModalFacts::with_base_level(&bridge).unwrap_or_else(|e| panic!("{e}"));
+        let plain = ModalFacts::of(&bridge).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(format!("{:?}", facts.modes), format!("{:?}", plain.modes));
+        let built = |f: &ModalFacts| f.reduced.lock().map_or(0, |slots| slots.len());
+        assert_eq!((built(&facts), built(&plain)), (1, 0));
+        let cutoff = facts.base_cutoff_hz();
+        let [beside, after] = [&facts, &plain].map(|f| {
+            let model = f.reduced(&bridge, cutoff).unwrap_or_else(|e| panic!("{e}"));
+            format!("{model:?}")
+        });
+        assert!(beside == after);
+    }
 }

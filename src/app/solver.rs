@@ -1123,8 +1123,10 @@ impl Worker {
     fn load(&mut self, scenario: Scenario) {
         self.snapshot.status = RunStatus::Building;
         self.publish(true);
+        // The base level beside the modes: the stability limit below, then the curves'
+        // first points, are on it.
         let built = PrestressedBridge::new(&scenario).and_then(|b| {
-            let facts = ModalFacts::of(&b)?;
+            let facts = ModalFacts::with_base_level(&b)?;
             Ok::<_, Error>((b, facts))
         });
         match built {

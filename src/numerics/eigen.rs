@@ -68,12 +68,22 @@ pub enum Subspace<'a> {
 }
 
 /// Which eigenpairs [`lanczos`] is asked for.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Wanted {
+#[derive(Clone, Copy)]
+pub enum Wanted<'a> {
     /// The lowest this many.
     Count(usize),
-    /// Every one below this eigenvalue, (rad/s)², and the first one above it (which shows
-    /// that none below was left out).
+    /// Every one below the eigenvalue, (rad/s)², that this function gives, and the first
+    /// one above it (which shows that none below was left out). It is asked when the run
+    /// first checks for convergence, and only then: the steps before do not depend on the
+    /// limit, so a run can start before it is known (beside the run that finds it). None
+    /// stops the run ([`SolverError::Cancelled`]).
+    Below(&'a dyn Fn() -> Option<f64>),
+}
+
+/// [`Wanted`] with its limit known.
+#[derive(Clone, Copy)]
+enum Asked {
+    Count(usize),
     Below(f64),
 }
 
@@ -101,7 +111,7 @@ pub fn lowest_modes(
 pub fn lanczos(
     k: &SparseMatrix,
     m: &SparseMatrix,
-    wanted: Wanted,
+    wanted: Wanted<'_>,
     shift: f64,
     subspace: Subspace<'_>,
 ) -> Result<Eigenpairs, SolverError> {
@@ -128,6 +138,7 @@ pub fn lanczos(
     let fresh = |seed: u64| op(multiply(&start_vector(m, seed)));
     let mut w = fresh(0);
     let mut seed = 1;
+    let mut asked = None;
     let step = |j: usize| match wanted {
         Wanted::Count(count) => count.max(10),
         // How many modes lie below the limit is not known: checks a quarter apart.
@@ -209,13 +220,21 @@ pub fn lanczos(
             } else {
                 residual_norm(&w, (&basis, &m_basis), &m_rows, n)
             };
+            let known = match (asked, wanted) {
+                (Some(known), _) => known,
+                (None, Wanted::Count(count)) => Asked::Count(count),
+                (None, Wanted::Below(limit)) => {
+                    Asked::Below(limit().ok_or(SolverError::Cancelled { time: 0.0, step: j })?)
+                }
+            };
+            asked = Some(known);
             if let Some(mut pairs) = ritz_pairs(
                 (&alpha, &beta),
                 &basis,
                 n,
                 last_beta,
                 shift,
-                wanted,
+                known,
                 exhausted,
             )? {
                 pairs.reorthogonalised = reorthogonalised;
@@ -423,7 +442,7 @@ fn ritz_pairs(
     n: usize,
     last_beta: f64,
     shift: f64,
-    wanted: Wanted,
+    wanted: Asked,
     exhausted: bool,
 ) -> Result<Option<Eigenpairs>, SolverError> {
     let j = basis.len() / n;
@@ -432,15 +451,15 @@ fn ritz_pairs(
     let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
     let lambda = |i: usize| shift + 1.0 / theta[i];
     let take = match wanted {
-        Wanted::Count(count) => count.min(order.len()),
-        Wanted::Below(limit) => {
+        Asked::Count(count) => count.min(order.len()),
+        Asked::Below(limit) => {
             (order.iter().take_while(|&&i| lambda(i) < limit).count() + 1).min(order.len())
         }
     };
     let chosen = &order[..take];
     let enough = match wanted {
-        Wanted::Count(count) => take == count.min(n),
-        Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
+        Asked::Count(count) => take == count.min(n),
+        Asked::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
     };
     let converged = enough
         && chosen

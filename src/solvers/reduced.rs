@@ -156,6 +156,11 @@ pub fn check_cutoff(cutoff_hz: f64) -> Result<(), InputError> {
     }
 }
 
+/// ω² at `cutoff_hz`, (rad/s)².
+fn omega2_at(cutoff_hz: f64) -> f64 {
+    (2.0 * std::f64::consts::PI * cutoff_hz).powi(2)
+}
+
 /// One girder element as the reduced model sees it.
 #[derive(Debug, Clone)]
 struct TrackElement {
@@ -551,8 +556,22 @@ impl ReducedModel {
     /// eccentricity) reaches, and the tables of the module docs.
     pub fn new(bridge: &PrestressedBridge, cutoff_hz: f64) -> Result<Self, Error> {
         check_cutoff(cutoff_hz)?;
+        Self::told(bridge, &|| Some(cutoff_hz))
+    }
+
+    /// [`Self::new`] at the cut-off that `cutoff_hz` gives (the same at every call) when
+    /// its Lanczos run first needs it ([`Wanted::Below`]): a build that starts before its
+    /// cut-off is known. None, or a cut-off [`check_cutoff`] refuses, stops it.
+    pub fn told(
+        bridge: &PrestressedBridge,
+        cutoff_hz: &dyn Fn() -> Option<f64>,
+    ) -> Result<Self, Error> {
         let n = bridge.model.n_equations;
-        let limit = (2.0 * std::f64::consts::PI * cutoff_hz).powi(2);
+        let told = || {
+            cutoff_hz()
+                .filter(|&c| check_cutoff(c).is_ok())
+                .map(omega2_at)
+        };
         // A centred load on a mirror-symmetric bridge reaches its symmetric modes alone
         // (module docs of `model::symmetry`): Lanczos looks for those only, about half.
         let mirror = (bridge.scenario.load.eccentricity == 0.0)
@@ -575,10 +594,17 @@ impl ReducedModel {
         let pairs = eigen::lanczos(
             bridge.tangent(),
             &bridge.mass,
-            Wanted::Below(limit),
+            Wanted::Below(&told),
             eigen::SHIFT,
             subspace,
         )?;
+        // Told: the run has asked for it.
+        let cutoff_hz = cutoff_hz().ok_or(SolverError::Cancelled {
+            time: 0.0,
+            step: pairs.iterations,
+        })?;
+        check_cutoff(cutoff_hz)?;
+        let limit = omega2_at(cutoff_hz);
         let below: Vec<usize> = (0..pairs.values.len())
             .filter(|&i| pairs.values[i] < limit)
             .collect();
@@ -603,7 +629,7 @@ impl ReducedModel {
             return Self::new(bridge, cutoff_hz);
         }
         check_cutoff(cutoff_hz)?;
-        let limit = (2.0 * std::f64::consts::PI * cutoff_hz).powi(2);
+        let limit = omega2_at(cutoff_hz);
         let (found, shapes) = &self.found;
         let below = found.partition_point(|&w2| w2 < limit);
         if below == 0 {
