@@ -204,12 +204,13 @@ impl Curves {
     /// A thread for every core but one (the passage and the UI keep theirs), at least
     /// two (on two cores the passage thread sleeps between its steps at playback rates,
     /// and a frame of the UI is short), each running the next case [`Queue`] gives it
-    /// until none is left or the curves are dropped. The first, once the base level is
-    /// built (the first points' level: whichever thread asks first builds it, the others
-    /// wait, so that nothing competes with it), builds the highest reduced model the
-    /// curves need before it takes a case, so that the levels between are restricted from
-    /// it rather than each run Lanczos (a failure is the cases' own to report), while the
-    /// others run the cases on the base level.
+    /// until none is left or the curves are dropped. The first cases run on the base level
+    /// (the first points' level: whichever thread asks first builds it, the others wait,
+    /// so that nothing competes with it), all threads side by side; once the
+    /// [`FIRST_CASES`] are taken, the thread that asks next builds the highest reduced
+    /// model the curves need, so that the levels between are restricted from it rather
+    /// than each run Lanczos (a failure is the cases' own to report), while the others
+    /// run the rest of the base level's cases.
     #[cfg(not(target_arch = "wasm32"))]
     fn threads(variant: Variant, axles: Option<Vec<Axle>>, cases: Vec<Point>) -> Job {
         let cancel = Arc::new(AtomicBool::new(false));
@@ -225,23 +226,18 @@ impl Curves {
                 .spawn(move || {
                     let (variant, axles, cases, queue) = &*shared;
                     let stop = || cancel.load(Ordering::Relaxed);
-                    let prepare = || {
-                        let curve_cases: Vec<Case> = cases.iter().map(Point::case).collect();
-                        let axles = axles.as_deref();
-                        let _ = sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
-                        queue.prepared.store(true, Ordering::Release);
-                    };
-                    if i == 0 {
-                        let _ = variant.facts.reduced(&variant.bridge, queue.base);
-                        prepare();
-                    }
                     while !stop() {
                         let p = match queue.next() {
                             Next::Case(k) => &cases[k],
-                            // Waits for the first thread's build (or makes it, where this
-                            // thread asks first).
-                            Next::Wait => {
-                                prepare();
+                            // Builds the highest level, or waits for the thread that
+                            // builds it.
+                            Next::Prepare => {
+                                let curve_cases: Vec<Case> =
+                                    cases.iter().map(Point::case).collect();
+                                let axles = axles.as_deref();
+                                let _ =
+                                    sweep::prepare(variant, curve_cases.iter().map(|c| (c, axles)));
+                                queue.prepared.store(true, Ordering::Release);
                                 continue;
                             }
                             Next::Done => return,
@@ -339,11 +335,18 @@ impl Curves {
     }
 }
 
+/// The cases the curve threads run on the base level, side by side, before one of them
+/// builds the highest level: two speeds of every curve, its first points, before the
+/// highest level's build competes for the cores (on paper-300's strip the four models'
+/// passages at one speed take about 34 CPU-ms, the highest level several hundred).
+#[cfg(not(target_arch = "wasm32"))]
+const FIRST_CASES: usize = 2 * MODELS.len();
+
 /// The cases not yet taken by the curve threads, in the curves' order, each with the
 /// cut-off of the reduced model it runs on ([`sweep::cutoff_hz`]).
 #[cfg(not(target_arch = "wasm32"))]
 struct Queue {
-    left: Mutex<Vec<(usize, Option<f64>)>>,
+    left: Mutex<Left>,
     /// The base level's cut-off
     /// ([`ModalFacts::base_cutoff_hz`](crate::analyses::passage::ModalFacts::base_cutoff_hz)).
     base: f64,
@@ -351,13 +354,26 @@ struct Queue {
     prepared: AtomicBool,
 }
 
+/// The queue's cases left, and how far it is.
+#[cfg(not(target_arch = "wasm32"))]
+#[derive(Default)]
+struct Left {
+    cases: Vec<(usize, Option<f64>)>,
+    /// Cases taken so far.
+    taken: usize,
+    /// Whether a thread has been told to build the highest level.
+    building: bool,
+}
+
 /// What a curve thread does next.
 #[cfg(not(target_arch = "wasm32"))]
 enum Next {
     /// The case of this index.
     Case(usize),
-    /// Wait for the highest level: every case left needs a level above the base.
-    Wait,
+    /// Build the highest level, or wait for the thread that builds it: the
+    /// [`FIRST_CASES`] are taken (this thread asks first), or every case left needs a
+    /// level above the base.
+    Prepare,
     /// Nothing: every case has been taken.
     Done,
 }
@@ -365,13 +381,16 @@ enum Next {
 #[cfg(not(target_arch = "wasm32"))]
 impl Queue {
     fn new(variant: &Variant, axles: Option<&[Axle]>, cases: &[Point]) -> Self {
-        let left = cases
+        let cases = cases
             .iter()
             .enumerate()
             .map(|(k, p)| (k, sweep::cutoff_hz(variant, &p.case(), axles)))
             .collect();
         Self {
-            left: Mutex::new(left),
+            left: Mutex::new(Left {
+                cases,
+                ..Left::default()
+            }),
             base: variant.facts.base_cutoff_hz(),
             prepared: AtomicBool::new(false),
         }
@@ -382,16 +401,24 @@ impl Queue {
     /// built; a case above the base before it would run Lanczos of its own.
     fn next(&self) -> Next {
         let mut left = self.left.lock().unwrap_or_else(|e| e.into_inner());
-        if left.is_empty() {
+        if left.cases.is_empty() {
             return Next::Done;
         }
         let prepared = self.prepared.load(Ordering::Acquire);
+        if !prepared && !left.building && left.taken >= FIRST_CASES {
+            left.building = true;
+            return Next::Prepare;
+        }
         match left
+            .cases
             .iter()
             .position(|(_, cutoff)| prepared || cutoff.is_none_or(|c| c <= self.base))
         {
-            Some(at) => Next::Case(left.remove(at).0),
-            None => Next::Wait,
+            Some(at) => {
+                left.taken += 1;
+                Next::Case(left.cases.remove(at).0)
+            }
+            None => Next::Prepare,
         }
     }
 }
@@ -426,28 +453,37 @@ mod tests {
 
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
-    fn the_queue_runs_the_base_level_first_and_the_rest_once_the_highest_is_built() {
+    fn the_queue_runs_the_first_cases_then_tells_one_thread_to_build_the_highest_level() {
+        // The base level's cases, one above it, one on the full model.
+        let (above, full) = (FIRST_CASES + 2, FIRST_CASES + 3);
+        let cases = (0..above)
+            .map(|k| (k, Some(4.75)))
+            .chain([(above, Some(9.5)), (full, None)])
+            .collect();
         let queue = Queue {
-            left: Mutex::new(vec![
-                (0, Some(9.5)),
-                (1, Some(4.75)),
-                (2, None),
-                (3, Some(19.0)),
-            ]),
+            left: Mutex::new(Left {
+                cases,
+                ..Left::default()
+            }),
             base: 4.75,
             prepared: AtomicBool::new(false),
         };
         let next = || match queue.next() {
             Next::Case(k) => Some(k),
-            Next::Wait => None,
+            Next::Prepare => None,
             Next::Done => Some(usize::MAX),
         };
-        assert_eq!((next(), next(), next()), (Some(1), Some(2), None));
-        queue.prepared.store(true, Ordering::Release);
+        let first: Vec<_> = (0..FIRST_CASES).map(|_| next()).collect();
+        assert_eq!(first, (0..FIRST_CASES).map(Some).collect::<Vec<_>>());
+        // One thread is told to build; the others go on with what runs now, then wait.
+        assert_eq!(next(), None);
+        let rest: Vec<_> = (0..4).map(|_| next()).collect();
         assert_eq!(
-            (next(), next(), next()),
-            (Some(0), Some(3), Some(usize::MAX))
+            rest,
+            [Some(FIRST_CASES), Some(FIRST_CASES + 1), Some(full), None]
         );
+        queue.prepared.store(true, Ordering::Release);
+        assert_eq!((next(), next()), (Some(above), Some(usize::MAX)));
     }
 
     #[test]
