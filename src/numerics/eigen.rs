@@ -9,7 +9,7 @@
 //! factorisation of K − σM; the Ritz pairs of the tridiagonal matrix are accepted when
 //! their residual bound |β_j s_ji| is below the tolerance.
 
-use super::linear::{LinearSolver, add_scaled, diagonal, dot, multiply};
+use super::linear::{LinearSolver, SparseRows, add_scaled, diagonal, dot};
 use crate::assembly::SparseMatrix;
 use crate::error::{Instability, SolverError};
 use faer::diag::{DiagMut, DiagRef};
@@ -68,12 +68,22 @@ pub enum Subspace<'a> {
 }
 
 /// Which eigenpairs [`lanczos`] is asked for.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Wanted {
+#[derive(Clone, Copy)]
+pub enum Wanted<'a> {
     /// The lowest this many.
     Count(usize),
-    /// Every one below this eigenvalue, (rad/s)², and the first one above it (which shows
-    /// that none below was left out).
+    /// Every one below the eigenvalue, (rad/s)², that this function gives, and the first
+    /// one above it (which shows that none below was left out). It is asked when the run
+    /// first checks for convergence, and only then: the steps before do not depend on the
+    /// limit, so a run can start before it is known (beside the run that finds it). None
+    /// stops the run ([`SolverError::Cancelled`]).
+    Below(&'a dyn Fn() -> Option<f64>),
+}
+
+/// [`Wanted`] with its limit known.
+#[derive(Clone, Copy)]
+enum Asked {
+    Count(usize),
     Below(f64),
 }
 
@@ -101,7 +111,7 @@ pub fn lowest_modes(
 pub fn lanczos(
     k: &SparseMatrix,
     m: &SparseMatrix,
-    wanted: Wanted,
+    wanted: Wanted<'_>,
     shift: f64,
     subspace: Subspace<'_>,
 ) -> Result<Eigenpairs, SolverError> {
@@ -117,14 +127,18 @@ pub fn lanczos(
         }
         y
     };
+    // M by rows: its many products gathered, without its explicit zeros.
+    let m_rows = SparseRows::of(m);
+    let multiply = |x: &[f64]| m_rows.multiply(x);
     // Lanczos basis Q (M-orthonormal), M Q, column-major, and the tridiagonal coefficients.
     let mut basis: Vec<f64> = Vec::new();
     let mut m_basis: Vec<f64> = Vec::new();
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
-    let fresh = |seed: u64| op(multiply(m, &start_vector(m, seed)));
+    let fresh = |seed: u64| op(multiply(&start_vector(m, seed)));
     let mut w = fresh(0);
     let mut seed = 1;
+    let mut asked = None;
     let step = |j: usize| match wanted {
         Wanted::Count(count) => count.max(10),
         // How many modes lie below the limit is not known: checks a quarter apart.
@@ -147,12 +161,12 @@ pub fn lanczos(
         // other where the estimates say its orthogonality to the basis is lost.
         let forced = basis.is_empty() || restarted || orthogonality.second;
         // A fresh start's M-norm before it is orthogonalised.
-        let fresh_norm = restarted.then(|| dot(&w, &multiply(m, &w)).max(0.0).sqrt());
+        let fresh_norm = restarted.then(|| dot(&w, &multiply(&w)).max(0.0).sqrt());
         if forced {
             orthogonalise(&mut w, &basis, &m_basis, n);
             reorthogonalised += 1;
         }
-        let mut mw = multiply(m, &w);
+        let mut mw = multiply(&w);
         let mut squared = dot(&w, &mw);
         let scale = alpha.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         let mut estimates = None;
@@ -168,7 +182,7 @@ pub fn lanczos(
             } else {
                 orthogonalise(&mut w, &basis, &m_basis, n);
                 reorthogonalised += 1;
-                mw = multiply(m, &w);
+                mw = multiply(&w);
                 squared = dot(&w, &mw);
             }
         }
@@ -204,15 +218,23 @@ pub fn lanczos(
             let last_beta = if exhausted {
                 0.0
             } else {
-                residual_norm(&w, (&basis, &m_basis), m, n)
+                residual_norm(&w, (&basis, &m_basis), &m_rows, n)
             };
+            let known = match (asked, wanted) {
+                (Some(known), _) => known,
+                (None, Wanted::Count(count)) => Asked::Count(count),
+                (None, Wanted::Below(limit)) => {
+                    Asked::Below(limit().ok_or(SolverError::Cancelled { time: 0.0, step: j })?)
+                }
+            };
+            asked = Some(known);
             if let Some(mut pairs) = ritz_pairs(
                 (&alpha, &beta),
                 &basis,
                 n,
                 last_beta,
                 shift,
-                wanted,
+                known,
                 exhausted,
             )? {
                 pairs.reorthogonalised = reorthogonalised;
@@ -260,10 +282,10 @@ fn three_term(
 
 /// The M-norm of what of `w` the basis (and M Q beside it) does not span: the β after the
 /// tridiagonal's last row, for the Ritz pairs' error bounds.
-fn residual_norm(w: &[f64], (basis, m_basis): (&[f64], &[f64]), m: &SparseMatrix, n: usize) -> f64 {
+fn residual_norm(w: &[f64], (basis, m_basis): (&[f64], &[f64]), m: &SparseRows, n: usize) -> f64 {
     let mut r = w.to_vec();
     orthogonalise(&mut r, basis, m_basis, n);
-    dot(&r, &multiply(m, &r)).max(0.0).sqrt()
+    dot(&r, &m.multiply(&r)).max(0.0).sqrt()
 }
 
 /// The loss of orthogonality the basis may have before a new vector is orthogonalised
@@ -420,7 +442,7 @@ fn ritz_pairs(
     n: usize,
     last_beta: f64,
     shift: f64,
-    wanted: Wanted,
+    wanted: Asked,
     exhausted: bool,
 ) -> Result<Option<Eigenpairs>, SolverError> {
     let j = basis.len() / n;
@@ -429,15 +451,15 @@ fn ritz_pairs(
     let order: Vec<usize> = (0..j).rev().filter(|&i| theta[i] > 0.0).collect();
     let lambda = |i: usize| shift + 1.0 / theta[i];
     let take = match wanted {
-        Wanted::Count(count) => count.min(order.len()),
-        Wanted::Below(limit) => {
+        Asked::Count(count) => count.min(order.len()),
+        Asked::Below(limit) => {
             (order.iter().take_while(|&&i| lambda(i) < limit).count() + 1).min(order.len())
         }
     };
     let chosen = &order[..take];
     let enough = match wanted {
-        Wanted::Count(count) => take == count.min(n),
-        Wanted::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
+        Asked::Count(count) => take == count.min(n),
+        Asked::Below(limit) => chosen.last().is_some_and(|&i| lambda(i) >= limit),
     };
     let converged = enough
         && chosen
