@@ -171,21 +171,33 @@ fn curves(c: &mut Criterion) {
     let v = Variant::new("paper-300", &[]).unwrap();
     let scale = v.bridge.properties.as_ref().unwrap().speed_scale;
     let thetas = curves::thetas(&LoadChoice::Strip, Some(scale), 1.0);
+    let poll = |job: &mut Curves, found: &mut Vec<_>, points: usize| {
+        while job.progress().is_some() && found.len() < points {
+            job.poll(found, std::time::Duration::ZERO, 0);
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+    };
     let mut until = |name: &str, points: usize| {
         c.bench_function(name, |b| {
-            b.iter(|| {
-                // A fresh reduced-model cache each time, as after a new bridge.
-                let fresh = Variant {
-                    facts: ModalFacts::with_base_level(&v.bridge).unwrap(),
-                    ..v.clone()
-                };
-                let mut job = Curves::start(fresh, None, &thetas, scale, true);
-                let mut found = Vec::new();
-                while job.progress().is_some() && found.len() < points {
-                    job.poll(&mut found, std::time::Duration::ZERO, 0);
-                    std::thread::sleep(std::time::Duration::from_millis(1));
+            b.iter_custom(|iterations| {
+                let mut timed = std::time::Duration::ZERO;
+                for _ in 0..iterations {
+                    let start = std::time::Instant::now();
+                    // A fresh reduced-model cache each time, as after a new bridge.
+                    let fresh = Variant {
+                        facts: ModalFacts::with_base_level(&v.bridge).unwrap(),
+                        ..v.clone()
+                    };
+                    let mut job = Curves::start(fresh, None, &thetas, scale, true);
+                    let mut found = Vec::new();
+                    poll(&mut job, &mut found, points);
+                    timed += start.elapsed();
+                    // Untimed: the rest of the curves, so that their threads (one may be
+                    // building the highest level, which a cancel does not stop) are not
+                    // still at work when the next bridge's curves start.
+                    poll(&mut job, &mut found, usize::MAX);
                 }
-                found.len()
+                timed
             })
         });
     };
