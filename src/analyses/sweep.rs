@@ -39,11 +39,13 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// Loads, builds and prestresses a scenario with overrides, and finds its modes.
+    /// Loads, builds and prestresses a scenario with overrides, and finds its modes, with
+    /// the base level's reduced model beside them ([`ModalFacts::with_base_level`]: the
+    /// stability check and the slowest cases are on it).
     pub fn new(scenario: &str, sets: &[String]) -> Result<Self, Error> {
         let s = Scenario::load(scenario, sets)?;
         let bridge = PrestressedBridge::new(&s)?;
-        let facts = ModalFacts::of(&bridge)?;
+        let facts = ModalFacts::with_base_level(&bridge)?;
         Ok(Self {
             sets: sets.to_vec(),
             bridge: Arc::new(bridge),
