@@ -80,6 +80,35 @@ pub enum Wanted<'a> {
     Below(&'a dyn Fn() -> Option<f64>),
 }
 
+impl Wanted<'_> {
+    /// The basis size of the first convergence check.
+    fn first_check(&self) -> usize {
+        match self {
+            Wanted::Count(count) => 2 * count + 20,
+            Wanted::Below(_) => 48,
+        }
+    }
+
+    /// The basis vectors from a check at `j` to the next one.
+    fn check_step(&self, j: usize) -> usize {
+        match self {
+            Wanted::Count(count) => (*count).max(10),
+            // How many modes lie below the limit is not known: checks a quarter apart.
+            Wanted::Below(_) => (j / 4).max(24),
+        }
+    }
+
+    /// With its limit asked for (at the check with a basis of `j` vectors).
+    fn asked(&self, j: usize) -> Result<Asked, SolverError> {
+        Ok(match self {
+            Wanted::Count(count) => Asked::Count(*count),
+            Wanted::Below(limit) => {
+                Asked::Below(limit().ok_or(SolverError::Cancelled { time: 0.0, step: j })?)
+            }
+        })
+    }
+}
+
 /// [`Wanted`] with its limit known.
 #[derive(Clone, Copy)]
 enum Asked {
@@ -139,16 +168,7 @@ pub fn lanczos(
     let mut w = fresh(0);
     let mut seed = 1;
     let mut asked = None;
-    let step = |j: usize| match wanted {
-        Wanted::Count(count) => count.max(10),
-        // How many modes lie below the limit is not known: checks a quarter apart.
-        Wanted::Below(_) => (j / 4).max(24),
-    };
-    let mut next_check = match wanted {
-        Wanted::Count(count) => 2 * count + 20,
-        Wanted::Below(_) => 48,
-    }
-    .min(n);
+    let mut next_check = wanted.first_check().min(n);
     // Whether the basis's last vector is a fresh start (it is not coupled to the one before),
     // and the fresh starts tried since the last new direction.
     let (mut restarted, mut attempts) = (false, 0);
@@ -220,12 +240,9 @@ pub fn lanczos(
             } else {
                 residual_norm(&w, (&basis, &m_basis), &m_rows, n)
             };
-            let known = match (asked, wanted) {
-                (Some(known), _) => known,
-                (None, Wanted::Count(count)) => Asked::Count(count),
-                (None, Wanted::Below(limit)) => {
-                    Asked::Below(limit().ok_or(SolverError::Cancelled { time: 0.0, step: j })?)
-                }
+            let known = match asked {
+                Some(known) => known,
+                None => wanted.asked(j)?,
             };
             asked = Some(known);
             if let Some(mut pairs) = ritz_pairs(
@@ -240,7 +257,7 @@ pub fn lanczos(
                 pairs.reorthogonalised = reorthogonalised;
                 return Ok(pairs);
             }
-            next_check = (j + step(j)).min(n);
+            next_check = (j + wanted.check_step(j)).min(n);
         }
     }
 }

@@ -2695,22 +2695,16 @@ mod tests {
 
     #[test]
     fn the_modes_the_track_line_barely_reaches_change_no_recorded_response() {
-        // paper-300's NSA strip at ϑ = 0.38 on the 9.52 Hz level: on the modes above
+        // paper-300's NSA strip at ϑ = 0.38 on the 9.52 Hz level, on the modes above
         // TRACK_PARTICIPATION and on every mode found that the track line reaches at all
-        // (above 1e-12 of the largest vertical participation), every recorded DAF (the
-        // static correction's quasi-static reference included) within 1e-6, with at least
-        // a third of the modes left out.
-        use crate::analyses::passage::{self, ModalFacts};
+        // (above 1e-12 of the largest vertical participation): every recorded response
+        // (displacements, accelerations, girder and rib M2 and N, the hangers' live forces)
+        // within 1e-7 of its family's peak at every step (1.3e-8 measured, the hangers'
+        // forces), with at least a third of the modes left out.
         let scenario = Scenario::load("paper-300", &[]).unwrap_or_else(|e| panic!("{e}"));
         let bridge = Arc::new(PrestressedBridge::new(&scenario).unwrap_or_else(|e| panic!("{e}")));
-        let facts = ModalFacts::of(&bridge).unwrap_or_else(|e| panic!("{e}"));
-        let speed = 0.38 * bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
-        let mut settings =
-            TransientSettings::strip(&bridge, MassModel::Nsa.terms(), speed, 1.0, true);
-        settings.method = Method::Modal;
-        let cutoff = cutoff_hz(&settings, facts.rule, bridge.model.span);
-        let kept = ReducedModel::new(&bridge, cutoff).unwrap_or_else(|e| panic!("{e}"));
-        let every = ReducedModel::with_modes(&bridge, cutoff, kept.found.clone(), None, 1e-12)
+        let kept = ReducedModel::new(&bridge, 9.52).unwrap_or_else(|e| panic!("{e}"));
+        let every = ReducedModel::with_modes(&bridge, 9.52, kept.found.clone(), None, 1e-12)
             .unwrap_or_else(|e| panic!("{e}"));
         assert!(
             3 * kept.len() <= 2 * every.len(),
@@ -2718,29 +2712,59 @@ mod tests {
             kept.len(),
             every.len()
         );
-        let dafs = |model: ReducedModel| {
-            let mut run = ReducedTransient::new(
-                Arc::clone(&bridge),
-                settings.clone(),
-                facts.rule,
-                Arc::new(model),
-            )
-            .unwrap_or_else(|e| panic!("{e}"));
-            let diverged =
-                passage::step_to_end(&mut run, &|| false).unwrap_or_else(|e| panic!("{e}"));
-            assert!(diverged.is_none(), "{diverged:?}");
-            let start = web_time::Instant::now();
-            let result = passage::evaluate(&bridge, &facts, &run, true, None, start)
-                .unwrap_or_else(|e| panic!("{e}"));
-            let dafs = result.dafs.unwrap_or_else(|| panic!("no DAFs"));
-            serde_json::to_value(dafs).unwrap_or_else(|e| panic!("{e}"))
+        let period = |w2: f64| 2.0 * std::f64::consts::PI / w2.sqrt();
+        let rule = StepRule {
+            sixth_period: period(kept.found.0[5]),
+            fundamental_period: period(kept.omega2[0]),
         };
-        let (a, b) = (dafs(kept), dafs(every));
-        let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
-        assert_eq!(a.len(), 11, "{a:?}");
-        for (name, x) in a {
-            let [x, y] = [x, &b[name]].map(|v| v.as_f64().unwrap_or_else(|| panic!("{name}")));
-            assert!((x / y - 1.0).abs() <= 1e-6, "{name}: {x} against {y}");
+        let speed = 0.38 * bridge.properties.as_ref().map_or(1.0, |p| p.speed_scale);
+        let mut settings =
+            TransientSettings::strip(&bridge, MassModel::Nsa.terms(), speed, 1.0, true);
+        settings.method = Method::Modal;
+        let history = |model: ReducedModel| {
+            let mut run =
+                ReducedTransient::new(Arc::clone(&bridge), settings.clone(), rule, Arc::new(model))
+                    .unwrap_or_else(|e| panic!("{e}"));
+            while !run.is_finished() {
+                run.step().unwrap_or_else(|e| panic!("{e}"));
+            }
+            run.progress().record.history.clone()
+        };
+        let (a, b) = (history(kept), history(every));
+        assert_eq!(a.len(), b.len());
+        let dead: Vec<f64> = a[0].hanger_n.clone();
+        let families = |s: &Sample| -> [Vec<f64>; 8] {
+            [
+                vec![s.girder_u3_050, s.girder_u3_075, s.arch_u3_crown],
+                vec![s.girder_a3_050, s.girder_a3_075],
+                s.girder_m2.clone(),
+                s.girder_n.clone(),
+                s.arch_m2.clone(),
+                s.arch_n.clone(),
+                s.hanger_n.iter().zip(&dead).map(|(n, d)| n - d).collect(),
+                s.girder_a3.clone(),
+            ]
+        };
+        let largest = |x: &[f64]| x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for f in 0..8 {
+            let peak = a
+                .iter()
+                .map(|s| largest(&families(s)[f]))
+                .fold(0.0, f64::max);
+            assert!(peak > 0.0, "family {f}");
+            for (x, y) in a.iter().zip(&b) {
+                let (x, y) = (&families(x)[f], &families(y)[f]);
+                let worst = x
+                    .iter()
+                    .zip(y)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    worst <= 1e-7 * peak,
+                    "family {f} at {}: {worst} of {peak}",
+                    x.len()
+                );
+            }
         }
     }
 
