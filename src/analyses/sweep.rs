@@ -39,13 +39,26 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// Loads, builds and prestresses a scenario with overrides, and finds its modes, with
-    /// the base level's reduced model beside them ([`ModalFacts::with_base_level`]: the
-    /// stability check and the slowest cases are on it).
+    /// Loads, builds and prestresses a scenario with overrides, and finds its modes.
     pub fn new(scenario: &str, sets: &[String]) -> Result<Self, Error> {
+        Self::built(scenario, sets, ModalFacts::of)
+    }
+
+    /// [`Self::new`] with the base level's reduced model built beside the modes
+    /// ([`ModalFacts::with_base_level`]), for a study of many cases: its stability check
+    /// and its slowest cases are on that level.
+    pub fn with_base_level(scenario: &str, sets: &[String]) -> Result<Self, Error> {
+        Self::built(scenario, sets, ModalFacts::with_base_level)
+    }
+
+    fn built(
+        scenario: &str,
+        sets: &[String],
+        facts: fn(&PrestressedBridge) -> Result<ModalFacts, Error>,
+    ) -> Result<Self, Error> {
         let s = Scenario::load(scenario, sets)?;
         let bridge = PrestressedBridge::new(&s)?;
-        let facts = ModalFacts::with_base_level(&bridge)?;
+        let facts = facts(&bridge)?;
         Ok(Self {
             sets: sets.to_vec(),
             bridge: Arc::new(bridge),

@@ -64,7 +64,7 @@ pub fn run(args: EnvelopeArgs, merged: Option<ShardSet>) -> Result<(), Error> {
         .into());
     }
     let part = part(&args.shard, merged, "shards".into())?;
-    let variant = Variant::new(&args.scenario.scenario, &args.scenario.sets)?;
+    let variant = Variant::with_base_level(&args.scenario.scenario, &args.scenario.sets)?;
     let gravity = variant.bridge.scenario.steel.gravity;
     let trains = parse_trains(&args.trains, variant.bridge.model.span, gravity)?;
     let speeds_kmh = speeds_kmh(args.kmh.as_deref(), args.line_speed)?;

@@ -206,7 +206,7 @@ fn sweep_rows(
     used.dedup();
     let built: Vec<Variant> = used
         .par_iter()
-        .map(|&v| Variant::new(scenario, &combos[v]))
+        .map(|&v| Variant::with_base_level(scenario, &combos[v]))
         .collect::<Result<_, _>>()?;
     let variant = |v: usize| used.binary_search(&v).map(|i| &built[i]);
     built.par_iter().zip(&used).try_for_each(|(variant, &v)| {

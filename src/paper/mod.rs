@@ -406,7 +406,7 @@ fn compute(
     }
     let built: Vec<Result<Variant, Error>> = needed
         .par_iter()
-        .map(|sets| Variant::new(scenario, sets))
+        .map(|sets| Variant::with_base_level(scenario, sets))
         .collect();
     let variants: Variants = needed.into_iter().zip(built).collect();
     // Each variant's highest reduced model first; a failure is the cases' own to report.

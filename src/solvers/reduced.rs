@@ -2745,15 +2745,13 @@ mod tests {
                 s.girder_a3.clone(),
             ]
         };
+        let [a, b] = [&a, &b].map(|h| h.iter().map(families).collect::<Vec<_>>());
         let largest = |x: &[f64]| x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         for f in 0..8 {
-            let peak = a
-                .iter()
-                .map(|s| largest(&families(s)[f]))
-                .fold(0.0, f64::max);
+            let peak = a.iter().map(|s| largest(&s[f])).fold(0.0, f64::max);
             assert!(peak > 0.0, "family {f}");
             for (x, y) in a.iter().zip(&b) {
-                let (x, y) = (&families(x)[f], &families(y)[f]);
+                let (x, y) = (&x[f], &y[f]);
                 let worst = x
                     .iter()
                     .zip(y)
